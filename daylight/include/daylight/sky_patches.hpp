@@ -1,0 +1,116 @@
+#pragma once
+// Sky patches: the study's converging sky representation (DESIGN.md §4, "SH is the display
+// representation; numbers must converge"). A point's direct sky light is a sum over patches of daylight
+// coefficients (the cosine-weighted visible part of each patch, from the transfer's rays) times each
+// patch's *mean* luminance, integrated exactly from the sky function — not its centre value, so the only
+// discretisation error is the covariance of luminance and visibility inside a patch, which goes to 0 with
+// the patch size for any sky (circumsolar peak, horizon brightening, low sun).
+//
+// Subdivision [Reinhart2001; Radiance reinhart.cal and genskyvec, Ward 2009]: multiplication factor
+// MF = m ≥ 1, row height α = 90° / (7m + ½). Rows r = 0 … 7m − 1 span the altitudes [rα, (r + 1)α] and hold
+// m · N_T(⌊r/m⌋) patches of equal azimuth width, N_T = (30, 30, 24, 24, 18, 12, 6) the Tregenza row counts
+// [Tregenza1987]; the polar cap [90° − α/2, 90°] is one patch. 144 m² + 1 patches: 145 (m = 1, Tregenza's),
+// 577 (2), 2305 (4), 5185 (6). Column 0 of every row is centred on north (azimuth 0); columns run clockwise
+// (towards east), as azimuth does in this project (conventions.hpp). Patch k here is Radiance's bin k + 1
+// (Radiance's bin 0 is the ground). Only the upper hemisphere is divided: the ground below the horizon
+// stays the transfer's scalar T_g with a uniform luminance L_g (DESIGN.md §4).
+//
+// Units: solid angles sr, luminance cd/m², daylight coefficients dimensionless:
+//   E_sky = π Σ_p c_p L̄_p [lx],  c_p = (1/π) ∫_p V(ω) max(n·ω, 0) dω,  L̄_p = (1/Ω_p) ∫_p L dω.
+// For an open plane of normal n, c_p = U_p(n), the unshadowed coefficients, and Σ_p U_p(n) = (1 + n_z)/2.
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <utility>
+#include <vector>
+
+#include "daylight/conventions.hpp"
+
+namespace dl {
+
+class Sky;
+
+class SkyPatches {
+ public:
+  static constexpr int kMaxSubdivision = 32;  ///< 147 457 patches
+  /// subdivision = Reinhart MF in [1, kMaxSubdivision]; InvalidArgument otherwise.
+  explicit SkyPatches(int subdivision);
+
+  struct Patch {
+    double z0, z1;    ///< sin of the lower and upper altitude
+    double a0, a1;    ///< azimuth range [rad], clockwise from north; a0 < a1, a0 may be negative (row column 0)
+    double solid_angle_sr;
+    int row;
+  };
+
+  int subdivision() const { return m_mf; }
+  int count() const { return static_cast<int>(m_patches.size()); }
+  int rows() const { return static_cast<int>(m_row_offset.size()) - 1; }
+  double row_height_rad() const { return m_alpha_rad; }
+  const Patch& patch(int k) const { return m_patches[static_cast<std::size_t>(k)]; }
+  const std::vector<Patch>& patches() const { return m_patches; }
+  /// Unit direction of a patch's centre (mid altitude, mid azimuth; the zenith for the cap).
+  Vec3 centre(int k) const;
+
+  /// The patch containing a unit direction, or −1 below the horizon (z < 0). z = 0 belongs to row 0, the
+  /// zenith to the cap; azimuths on a column boundary go to the clockwise neighbour.
+  int index(const Vec3& unit_dir) const;
+
+  /// U_p(n) = (1/π) ∫_p max(n·ω, 0) dω for every patch, into out (size count()): exact in azimuth (closed
+  /// form of ∫ max(q + s cos u, 0) du), Gauss–Legendre in z = sin(altitude) on pieces split where n's
+  /// horizon crosses the patch's meridians or turns (so no kink lies inside a piece): ~1e-12 absolute.
+  void unshadowed_coefficients(const Vec3& unit_normal, std::span<double> out) const;
+
+ private:
+  int m_mf;
+  double m_alpha_rad;
+  std::vector<Patch> m_patches;
+  std::vector<int> m_row_offset;    // first patch of each row, plus the total
+  std::vector<double> m_row_width;  // azimuth width of a row's patches [rad]
+};
+
+/// Patch-mean luminance of a sky, L̄_p = (1/Ω_p) ∫_p L dω [cd/m²] (the sky without its sun disc: the sun
+/// is the study's own exact term). Tensor Gauss–Legendre rules per patch in (altitude h, azimuth A), where
+/// dω = cos h dh dA (the cap in u = √(1 − sin h), smooth at the pole), at most `node_spacing_rad` apart
+/// and at least 2 per axis; the horizon rows get as many altitude nodes as the steepest gradation
+/// exp(b / sin h) needs (constructor). Near the sky function's cusp (the circumsolar peak exp(dχ) is a
+/// cone at the model sun) a refined rule: patches within `refine_radius` row heights of the model sun are
+/// split at the sun's altitude and azimuth and integrated with `refined_nodes`² nodes per part, graded
+/// towards the sun (x = s²) so the cone is resolved; likewise around the antisolar point, where every
+/// indicatrix f(χ) has a cone too (its slope at χ = π is not 0). Measured (tests/unit/sky_patches_test.cpp): with
+/// the defaults every patch mean of the 21 models × suns 0…90° is within 2e-5 relative of a converged
+/// rule, and Σ_p Ω_p L̄_p within 1e-6 of the adaptive integral of the sky.
+/// Cost: one sky evaluation per node (MF 4: ~9 900 nodes; MF 1: ~9 500).
+class SkyPatchProjector {
+ public:
+  static constexpr double kDefaultNodeSpacing_rad = 0.028;  ///< 1.6°
+  explicit SkyPatchProjector(const SkyPatches& patches, double node_spacing_rad = kDefaultNodeSpacing_rad,
+                             double refine_radius = 2.5, int refined_nodes = 10);
+  const SkyPatches& patches() const { return m_patches; }
+
+  struct Result {
+    double patch_error_bound_lx = 0.0;  ///< ½ ∫ |L − L̄_p(ω)| dω: bounds |ΔE| of the patch representation
+  };
+  /// Mean luminance of every patch into out (size patches().count()) [cd/m²].
+  Result project(const Sky& sky, std::span<double> out_cd_m2) const;
+
+  /// ∫_{z≥0} |L(ω) − L_SH(ω)| dω [lx]: bounds the error of an SH expansion of the sky (coefficients,
+  /// bands² of them, cd/m²) on any point's direct sky illuminance, whatever its normal and visibility
+  /// (|∫ (L − L_SH) V max(n·ω, 0) dω| ≤ ∫ |L − L_SH| dω). Evaluated on the base nodes.
+  double sh_error_bound_lx(const Sky& sky, std::span<const double> coefficients_cd_m2) const;
+
+ private:
+  void refined_patch(const Sky& sky, int k, const Vec3& sun, double& integral, double& abs_dev_est) const;
+
+  SkyPatches m_patches;
+  double m_refine_radius;
+  int m_refined_nodes;
+  std::vector<Vec3> m_dir;       // base nodes, patch-major
+  std::vector<double> m_weight;  // solid-angle weights [sr]
+  std::vector<std::size_t> m_offset;  // first node of each patch, plus the total
+  std::vector<std::pair<int, int>> m_base_nodes;  // base rule per patch: altitude (or u) × azimuth nodes
+  std::vector<double> m_gl_x, m_gl_w;        // refined rule on [0, 1]
+};
+
+}  // namespace dl
