@@ -9,6 +9,7 @@
 #include "daylight/conventions.hpp"
 #include "daylight/error.hpp"
 #include "daylight/sh.hpp"
+#include "daylight/sky_patches.hpp"
 
 namespace dl {
 
@@ -151,6 +152,49 @@ void append_points(TransferField& field, const TransferField& other) {
                           std::to_string(field.bands) + " bands");
   field.sky.insert(field.sky.end(), other.sky.begin(), other.sky.end());
   field.ground.insert(field.ground.end(), other.ground.begin(), other.ground.end());
+  field.points += other.points;
+}
+
+double PatchField::transferred_luminance_cd_m2(std::size_t point, std::span<const double> L) const {
+  if (point >= points)
+    throw InvalidArgument("patch transfer point index = " + std::to_string(point) + " is out of range [0, " +
+                          std::to_string(points) + ")");
+  double s = 0.0;
+  const std::size_t e = offsets[point + 1];
+  for (std::size_t i = offsets[point]; i < e; ++i) s += value[i] * L[patch[i]];
+  return s;
+}
+
+bool PatchField::consistent() const {
+  if (points == 0) return offsets.size() <= 1 && patch.empty() && value.empty();
+  if (subdivision < 1 || subdivision > SkyPatches::kMaxSubdivision) return false;
+  if (offsets.size() != points + 1 || offsets.front() != 0 || offsets.back() != value.size() ||
+      patch.size() != value.size())
+    return false;
+  const std::uint32_t count = 144u * static_cast<std::uint32_t>(subdivision * subdivision) + 1u;
+  for (std::size_t p = 0; p < points; ++p) {
+    if (offsets[p] > offsets[p + 1]) return false;
+    for (std::size_t i = offsets[p]; i < offsets[p + 1]; ++i) {
+      if (patch[i] >= count || !std::isfinite(value[i])) return false;
+      if (i > offsets[p] && patch[i] <= patch[i - 1]) return false;
+    }
+  }
+  return true;
+}
+
+void append_points(PatchField& field, const PatchField& other) {
+  if (other.points == 0) return;
+  if (field.points == 0) {
+    field = other;
+    return;
+  }
+  if (field.subdivision != other.subdivision)
+    throw InvalidArgument("cannot append sky-patch transfer of subdivision " + std::to_string(other.subdivision) +
+                          " to one of subdivision " + std::to_string(field.subdivision));
+  const std::uint64_t base = field.offsets.back();
+  for (std::size_t p = 1; p < other.offsets.size(); ++p) field.offsets.push_back(base + other.offsets[p]);
+  field.patch.insert(field.patch.end(), other.patch.begin(), other.patch.end());
+  field.value.insert(field.value.end(), other.value.begin(), other.value.end());
   field.points += other.points;
 }
 

@@ -106,4 +106,30 @@ void unshadowed_transfer(int bands, const Vec3& unit_normal, std::span<double> s
 /// sharded computations.
 void append_points(TransferField& field, const TransferField& other);
 
+// ---- Sky-patch daylight coefficients (the converging representation, sky_patches.hpp) ------------------
+
+/// Per-point daylight coefficients on the sky patches of one Reinhart subdivision: for direct light
+/// c_p = (1/π) ∫_p V(ω) max(n·ω, 0) dω, for interreflected light the patch's share of what the scene
+/// reflects to the point (same unit: π Σ_p c_p L̄_p is an illuminance [lx] for patch-mean luminances L̄_p
+/// [cd/m²]). Rows are sparse (patches with c_p = 0 are not stored), in increasing patch order.
+/// Memory: 12 bytes per stored coefficient (a sensor under a window stores the patches it sees).
+struct PatchField {
+  int subdivision = 0;  ///< Reinhart MF (sky_patches.hpp), ≥ 1; 0 = empty field
+  std::size_t points = 0;
+  std::vector<std::uint64_t> offsets;  ///< points + 1 entries; row p is [offsets[p], offsets[p+1])
+  std::vector<std::uint32_t> patch;    ///< patch index per stored coefficient
+  std::vector<double> value;           ///< c_p per stored coefficient
+
+  bool empty() const { return points == 0; }
+  std::size_t stored() const { return value.size(); }
+  /// Σ_p c_p L̄_p of one point [cd/m²]; patch_luminance_cd_m2 has one value per patch of the subdivision.
+  double transferred_luminance_cd_m2(std::size_t point, std::span<const double> patch_luminance_cd_m2) const;
+  /// True when the offsets, indices and values agree with points and the patch count of the subdivision.
+  bool consistent() const;
+};
+
+/// Appends `other`'s points after `field`'s (same subdivision; InvalidArgument otherwise). An empty field
+/// takes `other`'s subdivision.
+void append_points(PatchField& field, const PatchField& other);
+
 }  // namespace dl

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <mutex>
 #include <numeric>
+#include <optional>
 #include <sstream>
 #include <unordered_map>
 
@@ -17,6 +18,7 @@
 
 #include "daylight/error.hpp"
 #include "daylight/sh.hpp"
+#include "daylight/sky_patches.hpp"
 #include "ray_scene_impl.hpp"
 
 namespace dl {
@@ -27,6 +29,8 @@ std::string TransferStats::summary() const {
     << " open: analytic, no rays); rays: " << occlusion_rays << " occlusion + " << closest_hit_rays
     << " closest-hit, " << rays_skipped_outside_bounds << " skipped (outside the scene box); "
     << vertex_bounce_passes << " vertex bounce pass(es)"
+    << (gather_entries ? "; " + std::to_string(gather_entries) + " stored gather entries" : std::string())
+    << (patch_extra_rays ? "; " + std::to_string(patch_extra_rays) + " sky-patch extra rays" : std::string())
     << (bounce_skipped_zero_reflectance ? " (bounces skipped: every reflectance is 0)" : "") << "; " << wall_s
     << " s";
   return s.str();
@@ -75,15 +79,14 @@ struct Points {
   std::vector<std::uint32_t> order;
 };
 
-// Directions and their SH rows for one point (or one normal class in the shared mode).
+// Directions of one point (or one normal class in the shared mode) with what every estimator needs of them.
 struct DirectionTable {
   std::vector<Vec3> dirs;
   std::vector<std::array<float, 3>> fdirs;  // the same, as Embree takes them
   std::vector<std::uint8_t> above;  // H(ω) = ω_z > 0
   std::vector<double> basis;        // N × nc, rows of below-horizon directions unused
-  bool has_unshadowed = false;
-  std::vector<double> unshadowed;
-  double unshadowed_ground = 0.0;
+  std::vector<std::int32_t> fine;   // sky patch of each direction (TransferSettings::sky_patches), −1 below
+  std::vector<std::int32_t> coarse; // sky patch of each direction (bounce_sky_patches), −1 below
 };
 
 struct NormalKey {
@@ -111,6 +114,35 @@ struct SetKeyHash {
   }
 };
 
+// A point's interreflection gather, merged per mesh vertex: Σ_e weight_e × row(vertex_e) is the light the
+// point receives after one more bounce (weight = ρ_hit × barycentric / N, summed over the rays that hit
+// triangles around the vertex; in the order the vertices were first hit, so the sums are deterministic).
+struct GatherEntry {
+  std::uint32_t vertex;
+  double weight;
+};
+using GatherList = std::vector<GatherEntry>;
+
+// Per-patch visibility counts of one point (ratio estimator), reset through the touched list.
+struct PatchCounts {
+  std::vector<std::uint32_t> rays, visible;
+  std::vector<std::uint32_t> touched;
+  void resize(std::size_t k) {
+    rays.assign(k, 0);
+    visible.assign(k, 0);
+  }
+  void add(std::int32_t p, bool vis) {
+    if (p < 0) return;
+    const auto q = static_cast<std::size_t>(p);
+    if (rays[q]++ == 0) touched.push_back(static_cast<std::uint32_t>(p));
+    visible[q] += vis ? 1u : 0u;
+  }
+  void clear() {
+    for (std::uint32_t p : touched) rays[p] = visible[p] = 0;
+    touched.clear();
+  }
+};
+
 struct Scratch {
   std::vector<RTCRay> rays;
   std::vector<RTCRayHit> hits;
@@ -120,7 +152,13 @@ struct Scratch {
   DirectionTable own;                   // per-point table
   std::unordered_map<SetKey, DirectionTable, SetKeyHash> shared;
   std::unordered_map<NormalKey, std::pair<std::vector<double>, double>, NormalKeyHash> unshadowed_cache;
-  std::uint64_t occlusion_rays = 0, closest_rays = 0, skipped = 0, open_points = 0;
+  std::unordered_map<NormalKey, std::vector<double>, NormalKeyHash> fine_cache, coarse_cache;
+  PatchCounts fine_counts, coarse_counts;
+  std::vector<double> merge_weight;     // per vertex, for merging a gather
+  std::vector<std::uint32_t> merge_order;
+  GatherList gather_list;
+  std::vector<std::pair<std::uint32_t, double>> fine_row;
+  std::uint64_t occlusion_rays = 0, closest_rays = 0, skipped = 0, open_points = 0, extra_rays = 0;
 };
 
 // The direction set of point p (index in pts): (shift u, shift v, rotation) and, in the shared mode, the
@@ -140,22 +178,63 @@ DirectionChoice choose_directions(const TransferSettings& s, std::uint64_t strea
   return {unit_double(splitmix64(hp ^ 1)), unit_double(splitmix64(hp ^ 2)), kTwoPi * unit_double(splitmix64(hp ^ 3)), -1};
 }
 
+// What one pass over a point set computes.
+struct PassSpec {
+  bool trace_hits = false;        // closest-hit rays (for a gather) instead of occlusion rays
+  bool direct_sh = false;         // SH + ground direct estimate into `direct` (TransferField)
+  bool direct_fine = false;       // sensors: fine sky-patch direct coefficients into `fine_rows`
+  bool direct_rows = false;       // vertices: [SH | coarse | ground] direct into `rows`
+  const std::vector<double>* gather_source = nullptr;  // rows to gather from (V × row), or null
+  std::vector<double>* gather_out = nullptr;           // gathered rows (points × row)
+  std::vector<GatherList>* store_gathers = nullptr;    // keep each point's merged gather
+  const std::vector<GatherList>* stored_gathers = nullptr;  // gather from these instead of tracing
+};
+
 class Tracer {
  public:
   Tracer(const RayScene& scene, const TransferSettings& s, std::atomic<bool>& cancel, const ProgressCallback& progress,
          double total_work)
-      : m_scene(scene), m_impl(scene.impl()), m_s(s), m_nc(s.bands * s.bands), m_cancel(cancel), m_progress(progress),
-        m_total_work(total_work) {}
+      : m_impl(scene.impl()), m_s(s), m_nc(s.bands * s.bands), m_cancel(cancel), m_progress(progress),
+        m_total_work(total_work) {
+    if (s.sky_patches > 0) m_fine.emplace(s.sky_patches);
+    if (s.bounce_sky_patches > 0) m_coarse.emplace(s.bounce_sky_patches);
+  }
 
-  // Direct transfer (no gather) of every point into out; occlusion rays.
-  void direct_pass(const Points& pts, TransferField& out) { run(pts, out, nullptr, nullptr); }
-  // out = direct (recomputed) + gather from src (vertex field): closest-hit rays. If direct_out is given,
-  // the direct part alone is written there too. If skip_direct, out = gather only.
-  void gather_pass(const Points& pts, TransferField& out, const TransferField& src, TransferField* direct_out,
-                   bool gather_only) {
-    m_gather_only = gather_only;
-    run(pts, out, &src, direct_out);
-    m_gather_only = false;
+  // Layout of a propagated row: SH coefficients, coarse sky patches, ground.
+  std::size_t coarse_count() const { return m_coarse ? static_cast<std::size_t>(m_coarse->count()) : 0; }
+  std::size_t row_size() const { return static_cast<std::size_t>(m_nc) + coarse_count() + 1; }
+
+  // One pass over a point set. direct: SH + ground direct field (when spec.direct_sh); fine_rows: per point
+  // sparse fine coefficients (spec.direct_fine); rows: per point [SH | coarse | ground] direct
+  // (spec.direct_rows).
+  void run(const Points& pts, const PassSpec& spec, TransferField* direct,
+           std::vector<std::vector<std::pair<std::uint32_t, double>>>* fine_rows, std::vector<double>* rows) {
+    const std::size_t count = pts.origin.size();
+    constexpr std::size_t kBlock = 32;
+    const std::size_t blocks = (count + kBlock - 1) / kBlock;
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1), [&](const tbb::blocked_range<std::size_t>& r) {
+      Scratch& sc = m_scratch.local();
+      for (std::size_t b = r.begin(); b != r.end(); ++b) {
+        if (m_cancel.load(std::memory_order_relaxed)) return;
+        const std::size_t end = std::min(count, (b + 1) * kBlock);
+        for (std::size_t q = b * kBlock; q < end; ++q)
+          process_point(sc, pts, pts.order[q], spec, direct, fine_rows, rows);
+        report(static_cast<double>(end - b * kBlock));
+      }
+    });
+    if (m_cancel.load()) throw Cancelled();
+  }
+
+  // out[p] = Σ_e w_e src[v_e] over the stored gathers (one bounce of the Jacobi iteration).
+  void apply_stored(const std::vector<GatherList>& gathers, const std::vector<double>& src, std::vector<double>& out) {
+    const std::size_t R = row_size();
+    const std::size_t count = gathers.size();
+    out.assign(count * R, 0.0);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 64), [&](const tbb::blocked_range<std::size_t>& r) {
+      for (std::size_t p = r.begin(); p != r.end(); ++p) accumulate(gathers[p], src, out.data() + p * R);
+    });
+    report(static_cast<double>(count));
+    if (m_cancel.load()) throw Cancelled();
   }
 
   void add_stats(TransferStats& st) {
@@ -164,28 +243,41 @@ class Tracer {
       st.closest_hit_rays += sc.closest_rays;
       st.rays_skipped_outside_bounds += sc.skipped;
       st.points_without_rays += sc.open_points;
+      st.patch_extra_rays += sc.extra_rays;
     }
   }
 
  private:
+  void accumulate(const GatherList& g, const std::vector<double>& src, double* out) const {
+    const std::size_t R = row_size();
+    for (const GatherEntry& e : g) {
+      const double* row = src.data() + static_cast<std::size_t>(e.vertex) * R;
+      const double w = e.weight;
+      for (std::size_t i = 0; i < R; ++i) out[i] += w * row[i];
+    }
+  }
+
   const DirectionTable& table_for(Scratch& sc, const Points& pts, std::size_t p) {
     const Vec3& n = pts.normal[p];
     const int N = m_s.rays;
     auto fill = [&](DirectionTable& t, double su, double sv, double rot) {
-      t.dirs.resize(static_cast<std::size_t>(N));
-      t.above.resize(static_cast<std::size_t>(N));
-      t.basis.resize(static_cast<std::size_t>(N) * static_cast<std::size_t>(m_nc));
+      const auto Ns = static_cast<std::size_t>(N);
+      t.dirs.resize(Ns);
+      t.above.resize(Ns);
+      t.basis.resize(Ns * static_cast<std::size_t>(m_nc));
       cosine_directions(n, N, su, sv, rot, t.dirs);
-      t.fdirs.resize(t.dirs.size());
-      for (std::size_t k = 0; k < t.dirs.size(); ++k)
-        t.fdirs[k] = {static_cast<float>(t.dirs[k].x), static_cast<float>(t.dirs[k].y), static_cast<float>(t.dirs[k].z)};
-      for (std::size_t k = 0; k < t.dirs.size(); ++k) {
-        t.above[k] = t.dirs[k].z > 0.0 ? 1 : 0;
-        if (t.above[k])
-          sh::evaluate_basis(m_s.bands, t.dirs[k],
-                             std::span<double>(t.basis.data() + k * static_cast<std::size_t>(m_nc), static_cast<std::size_t>(m_nc)));
+      t.fdirs.resize(Ns);
+      t.fine.assign(m_fine ? Ns : 0, -1);
+      t.coarse.assign(m_coarse ? Ns : 0, -1);
+      for (std::size_t k = 0; k < Ns; ++k) {
+        const Vec3& d = t.dirs[k];
+        t.fdirs[k] = {static_cast<float>(d.x), static_cast<float>(d.y), static_cast<float>(d.z)};
+        t.above[k] = d.z > 0.0 ? 1 : 0;
+        if (!t.above[k]) continue;
+        sh::evaluate_basis(m_s.bands, d, std::span<double>(t.basis.data() + k * static_cast<std::size_t>(m_nc), static_cast<std::size_t>(m_nc)));
+        if (m_fine) t.fine[k] = m_fine->index(d);
+        if (m_coarse) t.coarse[k] = m_coarse->index(d);
       }
-      t.has_unshadowed = false;
     };
     const DirectionChoice ch = choose_directions(m_s, pts.stream, pts.index_offset + p, n);
     if (ch.set >= 0) {
@@ -215,28 +307,105 @@ class Tracer {
     ung = it->second.second;
   }
 
-  void process_point(Scratch& sc, const Points& pts, std::size_t p, TransferField& out, const TransferField* src,
-                     TransferField* direct_out) {
+  // U_p(n) of every patch of a subdivision (cached per normal).
+  const std::vector<double>& patch_unshadowed(std::unordered_map<NormalKey, std::vector<double>, NormalKeyHash>& cache,
+                                              const SkyPatches& patches, const Vec3& n) {
+    const NormalKey key{n.x, n.y, n.z};
+    auto it = cache.find(key);
+    if (it != cache.end()) return it->second;
+    if (cache.size() >= 1024) cache.clear();
+    std::vector<double> u(static_cast<std::size_t>(patches.count()));
+    patches.unshadowed_coefficients(n, u);
+    return cache.emplace(key, std::move(u)).first->second;
+  }
+
+  // A direction in patch k with n·ω > 0 (the most normal-facing of a 3 × 3 grid over the patch), for the
+  // extra ray of a patch no regular ray sampled.
+  static Vec3 patch_probe(const SkyPatches& patches, int k, const Vec3& n) {
+    const auto& q = patches.patch(k);
+    Vec3 best = patches.centre(k);
+    double best_dot = glm::dot(best, n);
+    const double h0 = std::asin(q.z0), h1 = std::asin(q.z1);
+    for (double fh : {1.0 / 6.0, 0.5, 5.0 / 6.0})
+      for (double fa : {1.0 / 6.0, 0.5, 5.0 / 6.0}) {
+        const Vec3 d = direction_from_horizontal(h0 + fh * (h1 - h0), q.a0 + fa * (q.a1 - q.a0));
+        const double c = glm::dot(d, n);
+        if (c > best_dot) { best = d; best_dot = c; }
+      }
+    return best;
+  }
+
+  // Merges the reflecting hits of a point into a gather list (the vertices of the hit triangles).
+  void merge_hits(Scratch& sc, const DirectionTable& t, std::size_t M, double invN) {
+    const auto& g = m_impl.geometry;
+    if (sc.merge_weight.size() < g.positions.size()) sc.merge_weight.assign(g.positions.size(), 0.0);
+    sc.merge_order.clear();
+    auto add = [&](std::uint32_t v, double w) {
+      if (sc.merge_weight[v] == 0.0) sc.merge_order.push_back(v);
+      sc.merge_weight[v] += w;
+    };
+    for (std::size_t j = 0; j < M; ++j) {
+      const RTCHit& h = sc.hits[j].hit;
+      if (h.geomID == RTC_INVALID_GEOMETRY_ID) continue;
+      const std::size_t k = sc.ray_dir[j];
+      const std::size_t tri = h.primID;
+      const double rho = g.triangle_reflectance[tri];
+      if (rho <= 0.0 || glm::dot(t.dirs[k], m_impl.face_normal[tri]) >= 0.0) continue;  // black / back face
+      const double u = h.u, v = h.v, w = 1.0 - u - v;
+      const auto& vi = g.triangles[tri];
+      // A zero barycentric weight adds nothing; a vertex whose weights sum to exactly 0 is simply dropped.
+      if (w > 0.0) add(vi[0], rho * w * invN);
+      if (u > 0.0) add(vi[1], rho * u * invN);
+      if (v > 0.0) add(vi[2], rho * v * invN);
+    }
+    sc.gather_list.clear();
+    for (std::uint32_t v : sc.merge_order) {
+      sc.gather_list.push_back({v, sc.merge_weight[v]});
+      sc.merge_weight[v] = 0.0;
+    }
+  }
+
+  void process_point(Scratch& sc, const Points& pts, std::size_t p, const PassSpec& spec, TransferField* direct,
+                     std::vector<std::vector<std::pair<std::uint32_t, double>>>* fine_rows, std::vector<double>* rows) {
     const std::size_t nc = static_cast<std::size_t>(m_nc);
+    const std::size_t K = coarse_count(), R = row_size();
     const Vec3& o = pts.origin[p];
     const Vec3& n = pts.normal[p];
-    std::span<double> row = out.sky_row(p);
+    const bool need_direct = spec.direct_sh || spec.direct_fine || spec.direct_rows;
+    double* row = spec.direct_rows ? rows->data() + p * R : nullptr;
+    double* gout = spec.gather_out ? spec.gather_out->data() + p * R : nullptr;
+
+    // Gather from stored lists: no rays.
+    if (spec.stored_gathers) {
+      accumulate((*spec.stored_gathers)[p], *spec.gather_source, gout);
+      return;
+    }
     const bool open = !m_impl.anything_above(o, n);
     if (open) {
       ++sc.open_points;
-      if (m_gather_only) {
-        std::fill(row.begin(), row.end(), 0.0);
-        out.ground[p] = 0.0;
-        return;
-      }
+      if (spec.store_gathers) (*spec.store_gathers)[p].clear();
+      if (!need_direct) return;
       std::vector<double>* un;
       double ung;
       ensure_unshadowed(sc, n, un, ung);
-      std::copy(un->begin(), un->end(), row.begin());
-      out.ground[p] = ung;
-      if (direct_out) {
-        std::copy(un->begin(), un->end(), direct_out->sky_row(p).begin());
-        direct_out->ground[p] = ung;
+      if (spec.direct_sh) {
+        std::copy(un->begin(), un->end(), direct->sky_row(p).begin());
+        direct->ground[p] = ung;
+      }
+      if (row) {
+        std::copy(un->begin(), un->end(), row);
+        if (K) {
+          const auto& u = patch_unshadowed(sc.coarse_cache, *m_coarse, n);
+          std::copy(u.begin(), u.end(), row + nc);
+        }
+        row[nc + K] = ung;
+      }
+      if (spec.direct_fine) {
+        const auto& u = patch_unshadowed(sc.fine_cache, *m_fine, n);
+        auto& fr = (*fine_rows)[p];
+        fr.clear();
+        for (std::size_t k = 0; k < u.size(); ++k)
+          if (u[k] > 0.0) fr.emplace_back(static_cast<std::uint32_t>(k), u[k]);
       }
       return;
     }
@@ -255,17 +424,10 @@ class Tracer {
     const std::size_t M = sc.ray_dir.size();
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
-    sc.gather.assign(nc + 1, 0.0);
-    if (src == nullptr) {
+    const double invN = 1.0 / static_cast<double>(N);
+    if (!spec.trace_hits) {
       sc.rays.resize(M);
-      const float ox = static_cast<float>(o.x), oy = static_cast<float>(o.y), oz = static_cast<float>(o.z);
-      for (std::size_t j = 0; j < M; ++j) {
-        RTCRay& ray = sc.rays[j];
-        const auto& d = t.fdirs[sc.ray_dir[j]];
-        ray.org_x = ox; ray.org_y = oy; ray.org_z = oz; ray.tnear = 0.0f;
-        ray.dir_x = d[0]; ray.dir_y = d[1]; ray.dir_z = d[2]; ray.time = 0.0f;
-        ray.tfar = std::numeric_limits<float>::infinity(); ray.mask = 0xFFFFFFFFu; ray.id = 0; ray.flags = 0;
-      }
+      for (std::size_t j = 0; j < M; ++j) set_ray(sc.rays[j], o, t.dirs[sc.ray_dir[j]]);
       if (M > 0) rtcOccluded1M(m_impl.scene, &ctx, sc.rays.data(), static_cast<unsigned>(M), sizeof(RTCRay));
       sc.occlusion_rays += M;
       for (std::size_t j = 0; j < M; ++j)
@@ -279,33 +441,16 @@ class Tracer {
       }
       if (M > 0) rtcIntersect1M(m_impl.scene, &ctx, sc.hits.data(), static_cast<unsigned>(M), sizeof(RTCRayHit));
       sc.closest_rays += M;
-      const auto& g = m_impl.geometry;
-      for (std::size_t j = 0; j < M; ++j) {
-        const RTCHit& h = sc.hits[j].hit;
-        if (h.geomID == RTC_INVALID_GEOMETRY_ID) continue;
-        const std::size_t k = sc.ray_dir[j];
-        sc.occluded[k] = 1;
-        const std::size_t tri = h.primID;
-        const double rho = g.triangle_reflectance[tri];
-        if (rho <= 0.0 || glm::dot(t.dirs[k], m_impl.face_normal[tri]) >= 0.0) continue;  // black / back face
-        const double u = h.u, v = h.v, w = 1.0 - u - v;
-        const auto& vi = g.triangles[tri];
-        const double* a = src->sky.data() + vi[0] * nc;
-        const double* b = src->sky.data() + vi[1] * nc;
-        const double* c = src->sky.data() + vi[2] * nc;
-        const double ra = rho * w, rb = rho * u, rc = rho * v;
-        for (std::size_t i = 0; i < nc; ++i) sc.gather[i] += ra * a[i] + rb * b[i] + rc * c[i];
-        sc.gather[nc] += ra * src->ground[vi[0]] + rb * src->ground[vi[1]] + rc * src->ground[vi[2]];
-      }
+      for (std::size_t j = 0; j < M; ++j)
+        if (sc.hits[j].hit.geomID != RTC_INVALID_GEOMETRY_ID) sc.occluded[sc.ray_dir[j]] = 1;
+      merge_hits(sc, t, M, invN);
+      if (gout) accumulate(sc.gather_list, *spec.gather_source, gout);
+      if (spec.store_gathers) (*spec.store_gathers)[p] = sc.gather_list;
     }
-    const double invN = 1.0 / static_cast<double>(N);
-    if (m_gather_only) {
-      for (std::size_t i = 0; i < nc; ++i) row[i] = sc.gather[i] * invN;
-      out.ground[p] = sc.gather[nc] * invN;
-      return;
-    }
-    // Direct part, sky and ground separately: control variate (subtract the blocked rays from the exact
-    // unshadowed transfer) when fewer than half of that part's rays are blocked, else the visible rays.
+    if (!need_direct) return;
+
+    // SH and ground, direct: control variate (subtract the blocked rays from the exact unshadowed transfer)
+    // when fewer than half of that part's rays are blocked, else the visible rays.
     std::size_t blocked_sky = 0, rays_sky = 0, blocked_ground = 0;
     for (std::size_t k = 0; k < N; ++k) {
       rays_sky += t.above[k];
@@ -328,33 +473,71 @@ class Tracer {
     std::vector<double>* un = nullptr;
     double ung = 0.0;
     if (subtract_sky || subtract_ground) ensure_unshadowed(sc, n, un, ung);
-    for (std::size_t i = 0; i < nc; ++i) row[i] = subtract_sky ? (*un)[i] - sc.acc[i] * invN : sc.acc[i] * invN;
-    out.ground[p] = subtract_ground ? ung - sc.acc[nc] * invN : sc.acc[nc] * invN;
-    if (direct_out) {
-      std::span<double> d = direct_out->sky_row(p);
-      std::copy(row.begin(), row.end(), d.begin());
-      direct_out->ground[p] = out.ground[p];
+    auto sh_value = [&](std::size_t i) { return subtract_sky ? (*un)[i] - sc.acc[i] * invN : sc.acc[i] * invN; };
+    const double ground = subtract_ground ? ung - sc.acc[nc] * invN : sc.acc[nc] * invN;
+    if (spec.direct_sh) {
+      std::span<double> d = direct->sky_row(p);
+      for (std::size_t i = 0; i < nc; ++i) d[i] = sh_value(i);
+      direct->ground[p] = ground;
     }
-    if (src) {
-      for (std::size_t i = 0; i < nc; ++i) row[i] += sc.gather[i] * invN;
-      out.ground[p] += sc.gather[nc] * invN;
+    if (row) {
+      for (std::size_t i = 0; i < nc; ++i) row[i] = sh_value(i);
+      row[nc + K] = ground;
     }
-  }
-
-  void run(const Points& pts, TransferField& out, const TransferField* src, TransferField* direct_out) {
-    const std::size_t count = pts.origin.size();
-    constexpr std::size_t kBlock = 32;
-    const std::size_t blocks = (count + kBlock - 1) / kBlock;
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1), [&](const tbb::blocked_range<std::size_t>& r) {
-      Scratch& sc = m_scratch.local();
-      for (std::size_t b = r.begin(); b != r.end(); ++b) {
-        if (m_cancel.load(std::memory_order_relaxed)) return;
-        const std::size_t end = std::min(count, (b + 1) * kBlock);
-        for (std::size_t q = b * kBlock; q < end; ++q) process_point(sc, pts, pts.order[q], out, src, direct_out);
-        report(static_cast<double>(end - b * kBlock));
+    // Sky patches, per patch the ratio estimator c_p = U_p · visible_p / rays_p.
+    const double visible_fraction =
+        rays_sky > 0 ? static_cast<double>(rays_sky - blocked_sky) / static_cast<double>(rays_sky) : 1.0;
+    if (row && K) {
+      const auto& u = patch_unshadowed(sc.coarse_cache, *m_coarse, n);
+      sc.coarse_counts.resize(K);
+      for (std::size_t k = 0; k < N; ++k) sc.coarse_counts.add(t.coarse[k], sc.occluded[k] == 0);
+      for (std::size_t q = 0; q < K; ++q) {
+        const std::uint32_t r = sc.coarse_counts.rays[q];
+        row[nc + q] = r > 0 ? u[q] * static_cast<double>(sc.coarse_counts.visible[q]) / r : u[q] * visible_fraction;
       }
-    });
-    if (m_cancel.load()) throw Cancelled();
+      sc.coarse_counts.clear();
+    }
+    if (spec.direct_fine) {
+      const auto& u = patch_unshadowed(sc.fine_cache, *m_fine, n);
+      const std::size_t KF = u.size();
+      if (sc.fine_counts.rays.size() != KF) sc.fine_counts.resize(KF);
+      for (std::size_t k = 0; k < N; ++k) sc.fine_counts.add(t.fine[k], sc.occluded[k] == 0);
+      auto& fr = (*fine_rows)[p];
+      fr.clear();
+      // Patches with U_p > 0 that no ray sampled: one occlusion ray each (few, near n's horizon).
+      std::vector<std::uint32_t> unsampled;
+      for (std::size_t q = 0; q < KF; ++q)
+        if (u[q] > 0.0 && sc.fine_counts.rays[q] == 0) unsampled.push_back(static_cast<std::uint32_t>(q));
+      std::vector<std::uint8_t> extra_visible(unsampled.size(), 1);
+      if (!unsampled.empty()) {
+        sc.rays.resize(unsampled.size());
+        std::size_t traced = 0;
+        std::vector<std::size_t> which;
+        for (std::size_t i = 0; i < unsampled.size(); ++i) {
+          const Vec3 d = patch_probe(*m_fine, static_cast<int>(unsampled[i]), n);
+          if (!inside && !m_impl.may_hit(o, d)) continue;
+          set_ray(sc.rays[traced++], o, d);
+          which.push_back(i);
+        }
+        if (traced > 0) rtcOccluded1M(m_impl.scene, &ctx, sc.rays.data(), static_cast<unsigned>(traced), sizeof(RTCRay));
+        sc.extra_rays += traced;
+        for (std::size_t j = 0; j < traced; ++j)
+          if (sc.rays[j].tfar < 0.0f) extra_visible[which[j]] = 0;
+      }
+      std::size_t next_unsampled = 0;
+      for (std::size_t q = 0; q < KF; ++q) {
+        if (!(u[q] > 0.0)) continue;
+        const std::uint32_t r = sc.fine_counts.rays[q];
+        double c;
+        if (r > 0) {
+          c = u[q] * static_cast<double>(sc.fine_counts.visible[q]) / r;
+        } else {
+          c = extra_visible[next_unsampled++] ? u[q] : 0.0;
+        }
+        if (c > 0.0) fr.emplace_back(static_cast<std::uint32_t>(q), c);
+      }
+      sc.fine_counts.clear();
+    }
   }
 
   void report(double work) {
@@ -364,16 +547,15 @@ class Tracer {
     if (!m_progress(std::min(1.0, done / std::max(1.0, m_total_work)))) m_cancel.store(true);
   }
 
-  const RayScene& m_scene;
   const RayScene::Impl& m_impl;
   const TransferSettings& m_s;
   int m_nc;
+  std::optional<SkyPatches> m_fine, m_coarse;
   std::atomic<bool>& m_cancel;
   const ProgressCallback& m_progress;
   double m_total_work;
   std::atomic<double> m_done{0.0};
   std::mutex m_progress_mutex;
-  bool m_gather_only = false;
   tbb::enumerable_thread_specific<Scratch> m_scratch;
 };
 
@@ -399,6 +581,40 @@ Points make_vertex_points(const RayScene& scene) {
   vertex_ray_origins(scene, pts.origin, pts.normal);
   pts.order = morton_order(pts.origin);
   return pts;
+}
+
+// Sparse rows (patch, value) per point → PatchField.
+PatchField to_patch_field(int subdivision, const std::vector<std::vector<std::pair<std::uint32_t, double>>>& rows) {
+  PatchField f;
+  f.subdivision = subdivision;
+  f.points = rows.size();
+  f.offsets.reserve(rows.size() + 1);
+  f.offsets.push_back(0);
+  for (const auto& r : rows) {
+    for (const auto& [k, v] : r) {
+      f.patch.push_back(k);
+      f.value.push_back(v);
+    }
+    f.offsets.push_back(f.value.size());
+  }
+  return f;
+}
+
+// Splits rows [SH | coarse | ground] into a TransferField (SH + ground) and, when coarse > 0, a PatchField.
+void split_rows(const std::vector<double>& rows, std::size_t points, int bands, std::size_t coarse, int subdivision,
+                TransferField& sh_out, PatchField* patches_out) {
+  const std::size_t nc = static_cast<std::size_t>(bands * bands), R = nc + coarse + 1;
+  sh_out = TransferField(bands, points);
+  std::vector<std::vector<std::pair<std::uint32_t, double>>> sparse(patches_out ? points : 0);
+  for (std::size_t p = 0; p < points; ++p) {
+    const double* r = rows.data() + p * R;
+    std::copy(r, r + nc, sh_out.sky_row(p).begin());
+    sh_out.ground[p] = r[nc + coarse];
+    if (patches_out)
+      for (std::size_t q = 0; q < coarse; ++q)
+        if (r[nc + q] != 0.0) sparse[p].emplace_back(static_cast<std::uint32_t>(q), r[nc + q]);
+  }
+  if (patches_out) *patches_out = to_patch_field(subdivision, sparse);
 }
 
 }  // namespace
@@ -448,60 +664,100 @@ void transfer_direct_rays(const RayScene& scene, std::span<const SamplePoint> se
 }
 
 TransferResult compute_transfer(const RayScene& scene, std::span<const SamplePoint> sensors,
-                                const TransferSettings& s, const ProgressCallback& progress) {
-  require_in_range("transfer bands", s.bands, 1, sh::kMaxBands);
-  require_in_range("rays per point", s.rays, 1, 1 << 20);
-  require_in_range("bounces", s.bounces, 0, 64);
-  require_in_range("direction sets", s.direction_sets, 1, 4096);
+                                const TransferSettings& settings, const ProgressCallback& progress) {
+  require_in_range("transfer bands", settings.bands, 1, sh::kMaxBands);
+  require_in_range("rays per point", settings.rays, 1, 1 << 20);
+  require_in_range("bounces", settings.bounces, 0, 64);
+  require_in_range("direction sets", settings.direction_sets, 1, 4096);
+  require_in_range("sky patch subdivision (Reinhart MF)", settings.sky_patches, 0, SkyPatches::kMaxSubdivision);
+  require_in_range("bounce sky patch subdivision (Reinhart MF)", settings.bounce_sky_patches, 0,
+                   SkyPatches::kMaxSubdivision);
+  require_in_range("gather memory limit", static_cast<double>(settings.gather_memory_limit_bytes), 0.0, 0x1.0p40, "bytes");
   const auto t0 = std::chrono::steady_clock::now();
-  const int threads = resolve_threads(s.threads);
+  const int threads = resolve_threads(settings.threads);
   TransferResult res;
   TransferStats& st = res.stats;
   const bool reflect = scene.any_reflectance() && !scene.empty();
-  const int bounces = reflect ? s.bounces : 0;
-  st.bounce_skipped_zero_reflectance = s.bounces > 0 && !reflect && !scene.empty();
-  const bool need_vertices = (bounces > 0) || s.vertex_output;
-  // Vertex passes: direct, then bounce passes up to k − 1 (sensors) or k (vertex output).
-  const int vertex_passes_for_sensors = bounces > 0 ? bounces - 1 : 0;
-  const int vertex_passes = s.vertex_output ? bounces : vertex_passes_for_sensors;
+  const int bounces = reflect ? settings.bounces : 0;
+  st.bounce_skipped_zero_reflectance = settings.bounces > 0 && !reflect && !scene.empty();
+  TransferSettings s = settings;
+  if (bounces == 0) s.bounce_sky_patches = 0;  // nothing interreflected to put on patches
+  const bool need_vertices = bounces > 0 || s.vertex_output;
+  // Jacobi passes over the vertices: X_j = X_{j−1} + G Δ_{j−1} holds j bounces; the sensors gather from
+  // X_{k−1} (their own gather is the k-th bounce), the vertex output is X_k.
+  const int passes_for_sensors = bounces > 0 ? bounces - 1 : 0;
+  const int passes = s.vertex_output ? bounces : passes_for_sensors;
   const Points sp = make_sensor_points(scene, sensors, s.point_index_offset);
   Points vp;
   if (need_vertices) vp = make_vertex_points(scene);
-  st.sensor_points = sp.origin.size();
-  st.vertex_points = vp.origin.size();
-  const double total_work = static_cast<double>(sp.origin.size()) +
-                            static_cast<double>(vp.origin.size()) * (1.0 + vertex_passes);
+  const std::size_t S = sp.origin.size(), V = vp.origin.size();
+  st.sensor_points = S;
+  st.vertex_points = V;
+  const double entry_bytes = static_cast<double>(sizeof(GatherEntry));
+  const bool store = bounces > 0 && static_cast<double>(V) * 3.0 * s.rays * entry_bytes <=
+                                        static_cast<double>(s.gather_memory_limit_bytes);
+  st.gathers_stored = store;
+  const double total_work = static_cast<double>(S) + static_cast<double>(V) * (1.0 + passes);
   std::atomic<bool> cancel{false};
   tbb::task_arena arena(threads);
   arena.execute([&] {
     Tracer tracer(scene, s, cancel, progress, total_work);
-    TransferField vtotal, delta_prev, delta_next;
+    const std::size_t R = tracer.row_size(), K = tracer.coarse_count();
+    std::vector<double> X, delta, next, X_sensors;
+    std::vector<GatherList> gathers(store ? V : 0);
     if (need_vertices) {
-      vtotal = TransferField(s.bands, vp.origin.size());
-      tracer.direct_pass(vp, vtotal);
+      X.assign(V * R, 0.0);
+      PassSpec spec;
+      spec.trace_hits = bounces > 0;
+      spec.direct_rows = true;
+      spec.store_gathers = store ? &gathers : nullptr;
+      tracer.run(vp, spec, nullptr, nullptr, &X);
+      for (const auto& g : gathers) st.gather_entries += g.size();
     }
-    auto sensor_pass = [&] {
-      res.sensors = TransferField(s.bands, sp.origin.size());
-      if (bounces == 0) {
-        tracer.direct_pass(sp, res.sensors);
-        if (s.direct_output) res.sensors_direct = res.sensors;
+    if (bounces > 0 && passes_for_sensors == 0) X_sensors = X;
+    delta = X;
+    for (int pass = 1; pass <= passes; ++pass) {
+      if (store) {
+        tracer.apply_stored(gathers, delta, next);
       } else {
-        if (s.direct_output) res.sensors_direct = TransferField(s.bands, sp.origin.size());
-        tracer.gather_pass(sp, res.sensors, vtotal, s.direct_output ? &res.sensors_direct : nullptr, false);
+        next.assign(V * R, 0.0);
+        PassSpec spec;
+        spec.trace_hits = true;
+        spec.gather_source = &delta;
+        spec.gather_out = &next;
+        tracer.run(vp, spec, nullptr, nullptr, nullptr);
       }
-    };
-    if (vertex_passes > 0) delta_prev = vtotal;
-    for (int pass = 1; pass <= vertex_passes; ++pass) {
-      if (pass == vertex_passes_for_sensors + 1) sensor_pass();
-      delta_next = TransferField(s.bands, vp.origin.size());
-      tracer.gather_pass(vp, delta_next, delta_prev, nullptr, true);
-      for (std::size_t i = 0; i < vtotal.sky.size(); ++i) vtotal.sky[i] += delta_next.sky[i];
-      for (std::size_t i = 0; i < vtotal.ground.size(); ++i) vtotal.ground[i] += delta_next.ground[i];
-      std::swap(delta_prev, delta_next);
+      for (std::size_t i = 0; i < X.size(); ++i) X[i] += next[i];
+      std::swap(delta, next);
       ++st.vertex_bounce_passes;
+      if (pass == passes_for_sensors) X_sensors = X;
     }
-    if (vertex_passes < vertex_passes_for_sensors + 1) sensor_pass();
-    if (s.vertex_output) res.vertices = std::move(vtotal);
+    // The sensors: direct light from their own rays; with bounces, the gather of X_{k−1} from the same rays.
+    TransferField direct(s.bands, S);
+    std::vector<std::vector<std::pair<std::uint32_t, double>>> fine_rows(s.sky_patches > 0 ? S : 0);
+    std::vector<double> gathered;
+    PassSpec spec;
+    spec.trace_hits = bounces > 0;
+    spec.direct_sh = true;
+    spec.direct_fine = s.sky_patches > 0;
+    if (bounces > 0) {
+      gathered.assign(S * R, 0.0);
+      spec.gather_source = &X_sensors;
+      spec.gather_out = &gathered;
+    }
+    tracer.run(sp, spec, &direct, &fine_rows, nullptr);
+    if (bounces > 0) {
+      split_rows(gathered, S, s.bands, K, s.bounce_sky_patches, res.sensors_interreflected,
+                 K ? &res.sensors_interreflected_patches : nullptr);
+      res.sensors = direct;
+      for (std::size_t i = 0; i < res.sensors.sky.size(); ++i) res.sensors.sky[i] += res.sensors_interreflected.sky[i];
+      for (std::size_t i = 0; i < S; ++i) res.sensors.ground[i] += res.sensors_interreflected.ground[i];
+    } else {
+      res.sensors = direct;
+    }
+    if (s.direct_output) res.sensors_direct = std::move(direct);
+    if (s.sky_patches > 0) res.sensors_direct_patches = to_patch_field(s.sky_patches, fine_rows);
+    if (s.vertex_output) split_rows(X, V, s.bands, K, 0, res.vertices, nullptr);
     tracer.add_stats(st);
   });
   st.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

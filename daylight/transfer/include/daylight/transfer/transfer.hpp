@@ -124,6 +124,21 @@ struct TransferSettings {
   bool vertex_output = false;     ///< also return the vertices' k-bounce transfer
   std::size_t point_index_offset = 0;  ///< global index of sensor 0 (shards), enters the per-point seed
   bool direct_output = true;      ///< fill TransferResult::sensors_direct (false saves one field's memory)
+  /// > 0: also the sensors' direct sky light as daylight coefficients on the sky patches of this Reinhart
+  /// subdivision (sky_patches.hpp; TransferResult::sensors_direct_patches), [0, 32]. From the same rays as the
+  /// SH transfer, per patch by the ratio estimator c_p = U_p(n) · (visible rays in p)/(rays in p) with the
+  /// exact unshadowed U_p (an open or a fully blocked patch has no noise); a patch with U_p > 0 that no ray
+  /// sampled gets one extra ray through its most normal-facing point.
+  int sky_patches = 0;
+  /// > 0: the interreflected light also on the sky patches of this subdivision, propagated through the
+  /// bounces beside the SH coefficients (TransferResult::sensors_interreflected_patches), [0, 32]. The
+  /// vertices' direct part uses the same ratio estimator (a patch no ray sampled takes the point's visible
+  /// fraction of the sky).
+  int bounce_sky_patches = 0;
+  /// The interreflection gathers of the mesh vertices are traced once and kept (merged per vertex) when
+  /// they fit in this many bytes; otherwise they are traced again in every bounce pass (same rays, same
+  /// results, more time). [0, 2⁴⁰]
+  std::size_t gather_memory_limit_bytes = std::size_t{1} << 30;
 };
 
 /// What was simulated and what it cost.
@@ -134,6 +149,9 @@ struct TransferStats {
   std::uint64_t occlusion_rays = 0;
   std::uint64_t closest_hit_rays = 0;
   std::uint64_t rays_skipped_outside_bounds = 0;  ///< directions that cannot meet the scene's box
+  std::uint64_t patch_extra_rays = 0;         ///< rays for sky patches no regular ray sampled
+  std::uint64_t gather_entries = 0;           ///< stored (vertex, weight) pairs of the vertex gathers
+  bool gathers_stored = false;                ///< vertex gathers kept (else re-traced per pass)
   int vertex_bounce_passes = 0;
   bool bounce_skipped_zero_reflectance = false;
   double wall_s = 0.0;
@@ -143,7 +161,10 @@ struct TransferStats {
 struct TransferResult {
   TransferField sensors;         ///< k-bounce transfer at the sensors (direct + interreflected)
   TransferField sensors_direct;  ///< the direct part alone (no bounce); empty unless direct_output
+  TransferField sensors_interreflected;  ///< the interreflected part alone; empty without bounces
   TransferField vertices;        ///< k-bounce vertex transfer (when vertex_output; else empty)
+  PatchField sensors_direct_patches;          ///< direct sky light on sky patches (TransferSettings::sky_patches)
+  PatchField sensors_interreflected_patches;  ///< interreflected (TransferSettings::bounce_sky_patches)
   TransferStats stats;
 };
 
