@@ -51,6 +51,7 @@ struct Options {
   std::optional<double> df_target_pct, df_minimum_target_pct;
   int reference_paths = 0;
   int reference_bounces = 8;
+  std::string sky_basis = "auto";
   std::string out;
   bool quiet = false;
 };
@@ -125,6 +126,7 @@ int run(Options o) {
   if (o.df_target_pct.has_value() != o.df_minimum_target_pct.has_value())
     throw dl::InvalidArgument("--df-target and --df-minimum-target must be given together");
   if (o.median_diffuse_lx) dl::require_in_range("--median-diffuse-illuminance", *o.median_diffuse_lx, 1.0, 1e5, "lx");
+  o.settings.sky_basis = dl::parse_sky_basis_mode(o.sky_basis);
   o.settings.validate();
 
   // ---- Inputs -------------------------------------------------------------------------------------------
@@ -166,7 +168,24 @@ int run(Options o) {
   summary["settings"] = {{"bands", o.settings.bands}, {"rays", o.settings.rays}, {"bounce_rays", o.settings.bounce_rays}, {"bounces", o.settings.bounces},
                          {"max_edge_m", o.settings.max_edge_m}, {"sun_disc_samples", o.settings.sun_disc_samples},
                          {"sun_bounce_rays", o.settings.sun_bounce_rays}, {"seed", o.settings.seed},
-                         {"sun_algorithm", o.sun.algorithm}};
+                         {"sun_algorithm", o.sun.algorithm}, {"sky_basis", o.sky_basis},
+                         {"sky_patches_mf", o.settings.sky_patches}, {"bounce_sky_patches_mf", o.settings.bounce_sky_patches},
+                         {"sh_error_target", o.settings.sh_error_target}};
+  {
+    std::size_t patch_times = 0;
+    for (const auto& st : r.times) patch_times += st.basis == dl::SkyBasis::Patches ? 1 : 0;
+    summary["sky_representation"] = {
+        {"basis", patch_times == 0 ? "sh" : patch_times == r.times.size() ? "patches" : "mixed"},
+        {"times_in_sh", r.times.size() - patch_times},
+        {"times_in_patches", patch_times},
+        {"transfer_has_patches", r.patch_transfer},
+        {"rule", "SH where its error bound B_SH = ∫|L − L_SH| dω is within sh_error_target × D_v (then exact for "
+                 "band-limited skies), else daylight coefficients on Reinhart sky patches (MF sky_patches_mf for the "
+                 "direct light, bounce_sky_patches_mf for the interreflected light) × each patch's exact mean luminance"},
+        {"error_bounds", "per time: sh_error_bound_lx (B_SH) and patch_error_bound_lx (B_P = ½∫|L − L̄_p| dω) bound the "
+                         "sky-discretisation error of any sensor's direct sky illuminance, whatever it sees; the ray noise "
+                         "comes on top (references/accuracy/accuracy.md)"}};
+  }
   summary["transfer"] = r.transfer_summary;
   ordered_json jt = ordered_json::array();
   for (const auto& st : r.times) {
@@ -180,6 +199,9 @@ int run(Options o) {
                       {"sun_normal_illuminance_lx", st.sun_normal_lx},
                       {"ground_luminance_cd_m2", st.ground_luminance_cd_m2},
                       {"weight_h", st.weight_h},
+                      {"sky_basis", dl::to_string(st.basis)},
+                      {"sh_error_bound_lx", st.sh_error_bound_lx},
+                      {"patch_error_bound_lx", st.patch_error_bound_lx},
                       {"illuminance", stats_json(dl::distribution_stats(total), "lx")}};
     ordered_json fr;
     for (double th : o.lux_thresholds) fr[fmt(th, 0) + "_lx"] = dl::fraction_at_least(total, th);
@@ -381,6 +403,16 @@ apps::CommandRun setup_study(CLI::App& app) {
   app.add_option("--max-edge", o->settings.max_edge_m, "Bounce mesh refinement: longest triangle edge, m [0.001, 100]")->capture_default_str();
   app.add_option("--sun-disc-samples", o->settings.sun_disc_samples, "Visibility rays over the sun's disc [1, 256]")->capture_default_str();
   app.add_option("--sun-bounce-rays", o->settings.sun_bounce_rays, "Gather rays per sensor for the sun's interreflection [16, 65536]")->capture_default_str();
+  app.add_option("--sky-basis", o->sky_basis,
+                 "Sky representation of the numbers: auto (SH where exact within --sh-error-target, else sky patches), sh, patches")
+      ->capture_default_str();
+  app.add_option("--sky-patches", o->settings.sky_patches,
+                 "Reinhart subdivision MF of the direct light's sky patches (MF 4 = 2305 patches) [1, 32]")->capture_default_str();
+  app.add_option("--bounce-sky-patches", o->settings.bounce_sky_patches,
+                 "Reinhart subdivision MF of the interreflected light's sky patches, 0 = SH [0, 32]")->capture_default_str();
+  app.add_option("--sh-error-target", o->settings.sh_error_target,
+                 "auto basis: SH is used where its error bound is at most this fraction of the horizontal sky illuminance [0, 1]")
+      ->capture_default_str();
   app.add_option("--threads", o->settings.threads, "Worker threads (0 = all cores); results do not depend on it")->capture_default_str();
   app.add_option("--seed", o->settings.seed, "Random seed of the ray directions")->capture_default_str();
   app.add_option("--df-thresholds", o->df_thresholds_pct, "Daylight factors (%) whose area fractions are reported")->delimiter(',')->capture_default_str();

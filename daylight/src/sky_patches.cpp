@@ -372,17 +372,31 @@ SkyPatchProjector::Result SkyPatchProjector::project(const Sky& sky, std::span<d
   return r;
 }
 
+void SkyPatchProjector::tabulate_sh(int bands) {
+  require_in_range("SH bands", bands, 1, sh::kMaxBands);
+  const auto nc = static_cast<std::size_t>(bands * bands);
+  m_sh_table.resize(m_dir.size() * nc);
+  for (std::size_t i = 0; i < m_dir.size(); ++i) sh::evaluate_basis(bands, m_dir[i], {m_sh_table.data() + i * nc, nc});
+  m_sh_bands = bands;
+}
+
 double SkyPatchProjector::sh_error_bound_lx(const Sky& sky, std::span<const double> c) const {
   const int bands = static_cast<int>(std::lround(std::sqrt(static_cast<double>(c.size()))));
   if (bands < 1 || static_cast<std::size_t>(bands * bands) != c.size())
     throw InvalidArgument("sh_error_bound_lx: the coefficient count must be a square number");
   std::vector<double> values(m_dir.size()), y(c.size());
   sky.extended_sky_luminance_cd_m2(m_dir, values);
+  const bool tabulated = bands == m_sh_bands;
   double sum = 0.0;
   for (std::size_t i = 0; i < m_dir.size(); ++i) {
-    sh::evaluate_basis(bands, m_dir[i], y);
+    const double* yi = y.data();
+    if (tabulated) {
+      yi = m_sh_table.data() + i * c.size();
+    } else {
+      sh::evaluate_basis(bands, m_dir[i], y);
+    }
     double l_sh = 0.0;
-    for (std::size_t j = 0; j < c.size(); ++j) l_sh += c[j] * y[j];
+    for (std::size_t j = 0; j < c.size(); ++j) l_sh += c[j] * yi[j];
     sum += m_weight[i] * std::abs(values[i] - l_sh);
   }
   return sum;

@@ -31,6 +31,19 @@ void StudySettings::validate() const {
   dl::require_in_range("--sun-disc-samples", sun_disc_samples, 1, 256);
   dl::require_in_range("--sun-bounce-rays", sun_bounce_rays, 16, 65536);
   dl::require_in_range("--threads", threads, 0, 1024);
+  dl::require_in_range("--sky-patches", sky_patches, 1, dl::SkyPatches::kMaxSubdivision);
+  dl::require_in_range("--bounce-sky-patches", bounce_sky_patches, 0, dl::SkyPatches::kMaxSubdivision);
+  dl::require_in_range("--sh-error-target", sh_error_target, 0.0, 1.0);
+}
+
+dl::SkyBasisSettings StudySettings::basis_settings() const {
+  dl::SkyBasisSettings b;
+  b.bands = bands;
+  b.direct_patches = sky_patches;
+  b.interreflected_patches = bounce_sky_patches;
+  b.mode = sky_basis;
+  b.sh_error_target = sh_error_target;
+  return b;
 }
 
 std::vector<double> time_weights_h(const std::vector<double>& jd_ut, double step_h) {
@@ -74,6 +87,26 @@ StudyResult run_study(const StudyInput& in, const std::function<bool(double)>& p
   const auto weights = time_weights_h(jds, in.step_h);
   for (std::size_t k = 0; k < r.times.size(); ++k) r.times[k].weight_h = weights[k];
 
+  // Long series: Dv/Lz tabulated once (dl::SkySeries, < 1e-6 relative) instead of integrated per time.
+  constexpr std::size_t kSeriesBreakEven = 181;  // the table's node count at its default 0.5° step
+  std::optional<dl::SkySeries> series;
+  if (r.times.size() > kSeriesBreakEven) series.emplace(in.sky);
+  auto sky_at = [&](const StudyTime& st) {
+    return series ? series->at(st.sun.angles, st.sun.earth_sun_distance_au, st.sun.angular_radius_rad)
+                  : dl::Sky(in.sky, st.sun.angles, st.sun.earth_sun_distance_au, st.sun.angular_radius_rad);
+  };
+  // Simulate only what the sky calls for: the sky-patch transfer only when some time's sky is not
+  // represented within the target by SH (a band-limited sky never needs it).
+  const dl::SkyBasisProjector basis(in.settings.basis_settings());
+  bool need_patches = in.settings.sky_basis == dl::SkyBasisMode::Patches;
+  if (in.settings.sky_basis == dl::SkyBasisMode::Automatic)
+    for (const auto& st : r.times)
+      if (!basis.sh_meets_target(sky_at(st))) {
+        need_patches = true;
+        break;
+      }
+  r.patch_transfer = need_patches;
+
   // Transfer: direct light with `rays` per sensor, the bounces on the refined mesh (two passes, see
   // dl::compute_sensor_transfer); the refined scene serves the sun as well.
   auto t0 = std::chrono::steady_clock::now();
@@ -92,6 +125,8 @@ StudyResult run_study(const StudyInput& in, const std::function<bool(double)>& p
   ts.max_edge_m = in.settings.max_edge_m;
   ts.seed = in.settings.seed;
   ts.threads = in.settings.threads;
+  ts.sky_patches = need_patches ? in.settings.sky_patches : 0;
+  ts.bounce_sky_patches = need_patches ? in.settings.bounce_sky_patches : 0;
   const auto transfer = dl::compute_sensor_transfer(geometry, points, ts, [&](double f) { return report(0.9 * f); });
   const dl::RayScene& scene = *transfer.scene;
   r.bounce_triangles = scene.geometry().triangles.size();
@@ -106,18 +141,11 @@ StudyResult run_study(const StudyInput& in, const std::function<bool(double)>& p
   dl::SunSettings sun_settings;
   sun_settings.disc_samples = in.settings.sun_disc_samples;
   sun_settings.threads = in.settings.threads;
-  const dl::SkyProjector projector(in.settings.bands);
-  std::vector<double> coefficients(static_cast<std::size_t>(in.settings.bands * in.settings.bands));
   std::vector<double> sun_ir(n, 0.0);
   double evaluate_s = 0.0;
-  // Long series: Dv/Lz tabulated once (dl::SkySeries, < 1e-6 relative) instead of integrated per time.
-  constexpr std::size_t kSeriesBreakEven = 181;  // the table's node count at its default 0.5° step
-  std::optional<dl::SkySeries> series;
-  if (r.times.size() > kSeriesBreakEven) series.emplace(in.sky);
   for (std::size_t k = 0; k < r.times.size(); ++k) {
     auto& st = r.times[k];
-    const dl::Sky sky = series ? series->at(st.sun.angles, st.sun.earth_sun_distance_au, st.sun.angular_radius_rad)
-                               : dl::Sky(in.sky, st.sun.angles, st.sun.earth_sun_distance_au, st.sun.angular_radius_rad);
+    const dl::Sky sky = sky_at(st);
     st.zenith_luminance_cd_m2 = sky.zenith_luminance_cd_m2();
     st.diffuse_horizontal_lx = sky.horizontal_sky_illuminance_lx();
     st.sun_normal_lx = sky.sun_normal_illuminance_lx();
@@ -134,7 +162,10 @@ StudyResult run_study(const StudyInput& in, const std::function<bool(double)>& p
       gather->evaluate(s, sky.sun_normal_illuminance_lx(), sky.sun_angular_radius_rad(), sun_settings, sun_ir);
     }
     const auto te = std::chrono::steady_clock::now();
-    projector.project(sky, coefficients);
+    const dl::SkyCoefficients coefficients = basis.project(sky);
+    st.basis = coefficients.basis;
+    st.sh_error_bound_lx = coefficients.sh_error_bound_lx;
+    st.patch_error_bound_lx = coefficients.patch_error_bound_lx;
     st.parts.resize(n);
     const bool df = !sky_has_sun_model && st.diffuse_horizontal_lx > 0.0;
     if (df) st.daylight_factor_pct.resize(n);
@@ -143,8 +174,7 @@ StudyResult run_study(const StudyInput& in, const std::function<bool(double)>& p
       const double direct_sun = sky.has_sun()
                                     ? dl::direct_sun_illuminance_lx(st.sun_visibility[i], sky.sun_normal_illuminance_lx(), cos_i)
                                     : 0.0;
-      st.parts[i] = dl::illuminance_parts(transfer.sensors_direct, transfer.sensors, i, coefficients,
-                                          sky.ground_luminance_cd_m2(), direct_sun, sun_ir[i]);
+      st.parts[i] = dl::illuminance_parts(transfer.sky, i, coefficients, direct_sun, sun_ir[i]);
       if (df) st.daylight_factor_pct[i] = 100.0 * st.parts[i].total_lx() / st.diffuse_horizontal_lx;
     }
     evaluate_s += seconds_since(te);

@@ -97,8 +97,11 @@ class SkyPatchProjector {
 
   /// ∫_{z≥0} |L(ω) − L_SH(ω)| dω [lx]: bounds the error of an SH expansion of the sky (coefficients,
   /// bands² of them, cd/m²) on any point's direct sky illuminance, whatever its normal and visibility
-  /// (|∫ (L − L_SH) V max(n·ω, 0) dω| ≤ ∫ |L − L_SH| dω). Evaluated on the base nodes.
+  /// (|∫ (L − L_SH) V max(n·ω, 0) dω| ≤ ∫ |L − L_SH| dω). Evaluated on the base nodes, with the SH basis
+  /// from the table of tabulate_sh() when it has these bands (else evaluated per node).
   double sh_error_bound_lx(const Sky& sky, std::span<const double> coefficients_cd_m2) const;
+  /// Tabulates the SH basis of `bands` bands at the base nodes (count × bands² doubles) for sh_error_bound_lx.
+  void tabulate_sh(int bands);
 
  private:
   void refined_patch(const Sky& sky, int k, const Vec3& sun, double& integral, double& abs_dev_est) const;
@@ -110,6 +113,8 @@ class SkyPatchProjector {
   std::vector<double> m_weight;  // solid-angle weights [sr]
   std::vector<std::size_t> m_offset;  // first node of each patch, plus the total
   std::vector<std::pair<int, int>> m_base_nodes;  // base rule per patch: altitude (or u) × azimuth nodes
+  int m_sh_bands = 0;
+  std::vector<double> m_sh_table;  // base nodes × bands²
   std::vector<double> m_gl_x, m_gl_w;        // refined rule on [0, 1]
 };
 

@@ -16,6 +16,8 @@ SensorTransfer compute_sensor_transfer(const SceneGeometry& geometry, std::span<
   require_in_range("bounce rays", s.bounce_rays, 1, 1 << 20);
   require_in_range("bounces", s.bounces, 0, 64);
   require_in_range("refinement max edge [m]", s.max_edge_m, 1e-6, 1e9, "m");
+  require_in_range("sky patch subdivision (Reinhart MF)", s.sky_patches, 0, SkyPatches::kMaxSubdivision);
+  require_in_range("bounce sky patch subdivision (Reinhart MF)", s.bounce_sky_patches, 0, SkyPatches::kMaxSubdivision);
   SensorTransfer out;
   bool reflects = false;
   for (double rho : geometry.triangle_reflectance) reflects = reflects || rho > 0.0;
@@ -28,6 +30,7 @@ SensorTransfer compute_sensor_transfer(const SceneGeometry& geometry, std::span<
   ts.seed = s.seed;
   ts.threads = s.threads;
   ts.point_index_offset = s.point_index_offset;
+  ts.sky_patches = s.sky_patches;
   const double share = bounce_pass ? 0.3 : 1.0;
   auto scaled = [&](double lo, double w) {
     return ProgressCallback([&progress, lo, w](double f) { return progress ? progress(lo + w * f) : true; });
@@ -35,19 +38,25 @@ SensorTransfer compute_sensor_transfer(const SceneGeometry& geometry, std::span<
   ts.direct_output = false;  // pass 1 is direct only: its `sensors` is the direct part
   TransferResult direct = compute_transfer(*out.scene, sensors, ts, scaled(0.0, share));
   out.direct_stats = direct.stats;
-  out.sensors_direct = std::move(direct.sensors);
-  out.sensors = out.sensors_direct;
-  ts.direct_output = true;
+  out.sky.direct = std::move(direct.sensors);
+  out.sky.direct_patches = std::move(direct.sensors_direct_patches);
+  out.sensors = out.sky.direct;
   if (bounce_pass || s.vertex_output) {
     ts.rays = s.bounce_rays;
     ts.bounces = s.bounces;
     ts.seed = s.seed + 1;
     ts.vertex_output = s.vertex_output;
+    ts.sky_patches = 0;
+    ts.bounce_sky_patches = s.bounce_sky_patches;
+    ts.direct_output = false;
     TransferResult b = compute_transfer(*out.scene, sensors, ts, scaled(share, 1.0 - share));
     out.bounce_stats = b.stats;
-    for (std::size_t k = 0; k < out.sensors.sky.size(); ++k) out.sensors.sky[k] += b.sensors.sky[k] - b.sensors_direct.sky[k];
-    for (std::size_t k = 0; k < out.sensors.ground.size(); ++k)
-      out.sensors.ground[k] += b.sensors.ground[k] - b.sensors_direct.ground[k];
+    if (bounce_pass) {
+      out.sky.interreflected = std::move(b.sensors_interreflected);
+      out.sky.interreflected_patches = std::move(b.sensors_interreflected_patches);
+      for (std::size_t k = 0; k < out.sensors.sky.size(); ++k) out.sensors.sky[k] += out.sky.interreflected.sky[k];
+      for (std::size_t k = 0; k < out.sensors.ground.size(); ++k) out.sensors.ground[k] += out.sky.interreflected.ground[k];
+    }
     out.vertices = std::move(b.vertices);
   }
   return out;

@@ -21,6 +21,7 @@
 #include "apps/sensors.hpp"
 #include "apps/sky_options.hpp"
 #include "daylight/illuminance.hpp"
+#include "daylight/sky_basis.hpp"
 #include "daylight/study_metrics.hpp"
 
 namespace apps {
@@ -35,6 +36,13 @@ struct StudySettings {
   int sun_bounce_rays = 256;  ///< gather rays per sensor for the sun's interreflected part, [16, 65536]
   int threads = 0;            ///< 0 = all hardware threads
   std::uint64_t seed = 1;
+  /// The sky basis of the numbers (dl::SkyBasisMode, sky_basis.hpp): auto = SH where its error bound is
+  /// within sh_error_target × D_v (band-limited skies), sky patches otherwise.
+  dl::SkyBasisMode sky_basis = dl::SkyBasisMode::Automatic;
+  int sky_patches = 4;         ///< Reinhart MF of the direct light's sky patches, [1, 32]
+  int bounce_sky_patches = 1;  ///< Reinhart MF of the interreflected light's sky patches, [0, 32]; 0 = SH
+  double sh_error_target = 1e-4;  ///< [0, 1], fraction of D_v
+  dl::SkyBasisSettings basis_settings() const;
   void validate() const;
 };
 
@@ -50,6 +58,9 @@ struct StudyTime {
   std::vector<dl::IlluminanceParts> parts;  ///< per sensor [lx]
   std::vector<double> sun_visibility;       ///< per sensor, fraction of the disc seen, [0, 1]
   std::vector<double> daylight_factor_pct;  ///< per sensor; empty unless the sky has no sun
+  dl::SkyBasis basis = dl::SkyBasis::SphericalHarmonics;  ///< the sky basis the numbers were computed in
+  double sh_error_bound_lx = 0.0;     ///< B_SH of the sky (sky_basis.hpp)
+  double patch_error_bound_lx = 0.0;  ///< B_P of the sky's fine patches (0 with SH)
   std::vector<double> reference_total_lx;   ///< brute-force path-traced total per sensor (when asked)
   std::vector<double> reference_standard_error_lx;
 };
@@ -66,6 +77,7 @@ struct StudyResult {
   std::vector<double> sun_hours;   ///< per sensor, Σ visibility × weight_h [h]
   std::optional<std::vector<double>> mean_daylight_factor_pct;  ///< per sensor, mean over the times
   std::string transfer_summary;
+  bool patch_transfer = false;     ///< the transfer has sky-patch coefficients (some time needed them)
   std::size_t scene_triangles = 0, bounce_triangles = 0;
   StudyTimings timings;
 };

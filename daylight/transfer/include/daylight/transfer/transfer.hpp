@@ -42,6 +42,7 @@
 #include <vector>
 
 #include "daylight/conventions.hpp"
+#include "daylight/sky_basis.hpp"
 #include "daylight/transfer_data.hpp"
 
 namespace dl {
@@ -192,6 +193,10 @@ struct SensorTransferSettings {
   int bounce_rays = 256;      ///< [1, 1 048 576]
   int bounces = 8;            ///< [0, 64]
   double max_edge_m = 0.5;    ///< refinement of the bounce mesh [m], > 0
+  /// Reinhart MF of the direct light's sky-patch coefficients (pass 1), 0 = SH only, [0, 32].
+  int sky_patches = 0;
+  /// Reinhart MF of the interreflected light's sky-patch coefficients (pass 2), 0 = SH only, [0, 32].
+  int bounce_sky_patches = 0;
   std::uint64_t seed = 1;
   int threads = 0;
   bool vertex_output = false;          ///< keep the refined mesh's vertex transfer (k bounces)
@@ -200,8 +205,8 @@ struct SensorTransferSettings {
 
 struct SensorTransfer {
   std::unique_ptr<RayScene> scene;  ///< the (refined) scene: use it for sun_visibility and SunBounceGather
-  TransferField sensors;            ///< direct + interreflected
-  TransferField sensors_direct;     ///< direct only
+  SensorSkyTransfer sky;            ///< direct and interreflected parts, SH and (when asked) sky patches
+  TransferField sensors;            ///< SH, direct + interreflected
   TransferField vertices;           ///< of scene->geometry() when vertex_output
   TransferStats direct_stats, bounce_stats;
   std::string summary() const;
