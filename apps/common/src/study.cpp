@@ -36,6 +36,20 @@ void StudySettings::validate() const {
   dl::require_in_range("--sh-error-target", sh_error_target, 0.0, 1.0);
 }
 
+dl::SensorTransferSettings StudySettings::transfer_settings(bool patches) const {
+  dl::SensorTransferSettings ts;
+  ts.bands = bands;
+  ts.direct_rays = rays;
+  ts.bounce_rays = bounce_rays;
+  ts.bounces = bounces;
+  ts.max_edge_m = max_edge_m;
+  ts.seed = seed;
+  ts.threads = threads;
+  ts.sky_patches = patches ? sky_patches : 0;
+  ts.bounce_sky_patches = patches ? bounce_sky_patches : 0;
+  return ts;
+}
+
 dl::SkyBasisSettings StudySettings::basis_settings() const {
   dl::SkyBasisSettings b;
   b.bands = bands;
@@ -117,16 +131,7 @@ StudyResult run_study(const StudyInput& in, const std::function<bool(double)>& p
   r.timings.load_wall_s = seconds_since(t0);
 
   t0 = std::chrono::steady_clock::now();
-  dl::SensorTransferSettings ts;
-  ts.bands = in.settings.bands;
-  ts.direct_rays = in.settings.rays;
-  ts.bounce_rays = in.settings.bounce_rays;
-  ts.bounces = in.settings.bounces;
-  ts.max_edge_m = in.settings.max_edge_m;
-  ts.seed = in.settings.seed;
-  ts.threads = in.settings.threads;
-  ts.sky_patches = need_patches ? in.settings.sky_patches : 0;
-  ts.bounce_sky_patches = need_patches ? in.settings.bounce_sky_patches : 0;
+  const dl::SensorTransferSettings ts = in.settings.transfer_settings(need_patches);
   const auto transfer = dl::compute_sensor_transfer(geometry, points, ts, [&](double f) { return report(0.9 * f); });
   const dl::RayScene& scene = *transfer.scene;
   r.bounce_triangles = scene.geometry().triangles.size();

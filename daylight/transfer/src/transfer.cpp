@@ -30,7 +30,9 @@ std::string TransferStats::summary() const {
     << " closest-hit, " << rays_skipped_outside_bounds << " skipped (outside the scene box); "
     << vertex_bounce_passes << " vertex bounce pass(es)"
     << (gather_entries ? "; " + std::to_string(gather_entries) + " stored gather entries" : std::string())
-    << (patch_extra_rays ? "; " + std::to_string(patch_extra_rays) + " sky-patch extra rays" : std::string())
+    << (patch_rays ? "; sky patches: " + std::to_string(patch_rays) + " rays, " + std::to_string(patch_refined_cells) +
+                         " cells refined, " + std::to_string(patch_extra_rays) + " probe rays"
+                   : std::string())
     << (bounce_skipped_zero_reflectance ? " (bounces skipped: every reflectance is 0)" : "") << "; " << wall_s
     << " s";
   return s.str();
@@ -85,7 +87,8 @@ struct DirectionTable {
   std::vector<std::array<float, 3>> fdirs;  // the same, as Embree takes them
   std::vector<std::uint8_t> above;  // H(ω) = ω_z > 0
   std::vector<double> basis;        // N × nc, rows of below-horizon directions unused
-  std::vector<std::int32_t> fine;   // sky patch of each direction (TransferSettings::sky_patches), −1 below
+  std::vector<std::int32_t> fine;   // sky patch of each direction, of its mirror image below the horizon
+                                    // (TransferSettings::sky_patches)
   std::vector<std::int32_t> coarse; // sky patch of each direction (bounce_sky_patches), −1 below
 };
 
@@ -152,13 +155,38 @@ struct Scratch {
   DirectionTable own;                   // per-point table
   std::unordered_map<SetKey, DirectionTable, SetKeyHash> shared;
   std::unordered_map<NormalKey, std::pair<std::vector<double>, double>, NormalKeyHash> unshadowed_cache;
-  std::unordered_map<NormalKey, std::vector<double>, NormalKeyHash> fine_cache, coarse_cache;
-  PatchCounts fine_counts, coarse_counts;
+  std::unordered_map<NormalKey, std::vector<double>, NormalKeyHash> fine_cache, coarse_cache, ground_cache;
+  PatchCounts coarse_counts;
   std::vector<double> merge_weight;     // per vertex, for merging a gather
   std::vector<std::uint32_t> merge_order;
   GatherList gather_list;
   std::vector<std::pair<std::uint32_t, double>> fine_row;
+  // Adaptive sky-patch quadrature (Tracer::patch_direct).
+  struct Cell {
+    double z0, z1, a0, a1;  // the cell in (z = sin altitude, azimuth); dω = dz dA
+    Vec3 dir;               // its centre
+    double cos;             // max(n·dir, 0)
+    std::uint32_t patch;
+    std::uint8_t depth;
+    std::uint8_t visible;
+    std::int32_t child;     // first of its 4 children, −1 for a leaf
+    bool leaf() const { return child < 0; }
+  };
+  struct Detector {
+    std::uint32_t direction;  // index in the point's direction table
+    std::uint8_t visible;
+    std::int32_t leaf;
+  };
+  std::vector<Cell> cells;
+  std::vector<Detector> detectors;
+  std::vector<std::int32_t> patch_first;   // first level-1 cell of each patch, −1 when not sampled
+  std::vector<std::uint8_t> marked;
+  std::vector<std::uint32_t> frontier, next_frontier, traced_cells;
+  std::vector<std::uint8_t> patch_mixed, patch_refine;
+  std::vector<double> patch_num, patch_den;
+  std::vector<double> y;
   std::uint64_t occlusion_rays = 0, closest_rays = 0, skipped = 0, open_points = 0, extra_rays = 0;
+  std::uint64_t patch_rays = 0, refined_cells = 0;
 };
 
 // The direction set of point p (index in pts): (shift u, shift v, rotation) and, in the shared mode, the
@@ -196,7 +224,10 @@ class Tracer {
          double total_work)
       : m_impl(scene.impl()), m_s(s), m_nc(s.bands * s.bands), m_cancel(cancel), m_progress(progress),
         m_total_work(total_work) {
-    if (s.sky_patches > 0) m_fine.emplace(s.sky_patches);
+    if (s.sky_patches > 0) {
+      m_fine.emplace(s.sky_patches);
+      build_patch_tables();
+    }
     if (s.bounce_sky_patches > 0) m_coarse.emplace(s.bounce_sky_patches);
   }
 
@@ -244,6 +275,8 @@ class Tracer {
       st.rays_skipped_outside_bounds += sc.skipped;
       st.points_without_rays += sc.open_points;
       st.patch_extra_rays += sc.extra_rays;
+      st.patch_rays += sc.patch_rays;
+      st.patch_refined_cells += sc.refined_cells;
     }
   }
 
@@ -254,6 +287,317 @@ class Tracer {
       const double* row = src.data() + static_cast<std::size_t>(e.vertex) * R;
       const double w = e.weight;
       for (std::size_t i = 0; i < R; ++i) out[i] += w * row[i];
+    }
+  }
+
+  // The four quarter cells of a (z, A) rectangle, in a fixed order.
+  static std::array<std::array<double, 4>, 4> quarters(double z0, double z1, double a0, double a1) {
+    const double zm = 0.5 * (z0 + z1), am = 0.5 * (a0 + a1);
+    return {{{z0, zm, a0, am}, {z0, zm, am, a1}, {zm, z1, a0, am}, {zm, z1, am, a1}}};
+  }
+  static Vec3 cell_centre(double z0, double z1, double a0, double a1) {
+    const double z = 0.5 * (z0 + z1), a = 0.5 * (a0 + a1), r = std::sqrt(std::max(0.0, 1.0 - z * z));
+    return {r * std::sin(a), r * std::cos(a), z};
+  }
+
+  // Neighbours of every fine patch (same row ±1 column, overlapping patches of the rows above and below)
+  // and the SH rows at the level-1 cell centres (the same for every point).
+  void build_patch_tables() {
+    const SkyPatches& P = *m_fine;
+    const int count = P.count();
+    m_neighbours.assign(static_cast<std::size_t>(count), {});
+    std::vector<std::vector<int>> rows(static_cast<std::size_t>(P.rows()));
+    for (int k = 0; k < count; ++k) rows[static_cast<std::size_t>(P.patch(k).row)].push_back(k);
+    auto overlap = [](const SkyPatches::Patch& a, const SkyPatches::Patch& b) {
+      for (double shift : {-kTwoPi, 0.0, kTwoPi})
+        if (a.a0 < b.a1 + shift && b.a0 + shift < a.a1) return true;
+      return false;
+    };
+    for (int k = 0; k < count; ++k) {
+      const auto& q = P.patch(k);
+      for (int dr : {-1, 0, 1}) {
+        const int r = q.row + dr;
+        if (r < 0 || r >= P.rows()) continue;
+        for (int j : rows[static_cast<std::size_t>(r)]) {
+          if (j == k) continue;
+          const auto& o = P.patch(j);
+          if (dr == 0) {
+            const int n = static_cast<int>(rows[static_cast<std::size_t>(r)].size());
+            const int c = k - rows[static_cast<std::size_t>(r)].front(), d = j - rows[static_cast<std::size_t>(r)].front();
+            if ((c + 1) % n == d || (d + 1) % n == c) m_neighbours[static_cast<std::size_t>(k)].push_back(j);
+          } else if (overlap(q, o)) {
+            m_neighbours[static_cast<std::size_t>(k)].push_back(j);
+          }
+        }
+      }
+    }
+    const auto nc = static_cast<std::size_t>(m_nc);
+    m_base_y.assign(static_cast<std::size_t>(count) * nc, 0.0);
+    m_base_dir.resize(static_cast<std::size_t>(count));
+    for (int k = 0; k < count; ++k) {
+      const auto& q = P.patch(k);
+      m_base_dir[static_cast<std::size_t>(k)] = cell_centre(q.z0, q.z1, q.a0, q.a1);
+      sh::evaluate_basis(m_s.bands, m_base_dir[static_cast<std::size_t>(k)],
+                         {m_base_y.data() + static_cast<std::size_t>(k) * nc, nc});
+    }
+  }
+
+  // Traces the cells [first, end) of sc.cells that face the point (cos > 0) and may meet the scene.
+  void trace_cells(Scratch& sc, const Vec3& o, bool inside, std::size_t first, RTCIntersectContext& ctx) {
+    sc.traced_cells.clear();
+    sc.rays.clear();
+    for (std::size_t i = first; i < sc.cells.size(); ++i) {
+      auto& c = sc.cells[i];
+      c.visible = 1;
+      if (c.cos <= 0.0 || (!inside && !m_impl.may_hit(o, c.dir))) continue;
+      sc.traced_cells.push_back(static_cast<std::uint32_t>(i));
+      RTCRay r;
+      set_ray(r, o, c.dir);
+      sc.rays.push_back(r);
+    }
+    if (!sc.rays.empty())
+      rtcOccluded1M(m_impl.scene, &ctx, sc.rays.data(), static_cast<unsigned>(sc.rays.size()), sizeof(RTCRay));
+    for (std::size_t j = 0; j < sc.rays.size(); ++j)
+      if (sc.rays[j].tfar < 0.0f) sc.cells[sc.traced_cells[j]].visible = 0;
+    sc.patch_rays += sc.rays.size();
+  }
+
+  // Do the facing cells [first, first + 4) — and their parent's sample, when given — disagree on visibility?
+  // (The parent's centre is no child's centre: a sliver it saw may fall between the children's.)
+  static bool mixed(const Scratch& sc, std::size_t first, const Scratch::Cell* parent = nullptr) {
+    bool vis = false, blk = false;
+    if (parent && parent->cos > 0.0) (parent->visible ? vis : blk) = true;
+    for (std::size_t i = first; i < first + 4; ++i) {
+      if (sc.cells[i].cos <= 0.0) continue;
+      (sc.cells[i].visible ? vis : blk) = true;
+    }
+    return vis && blk;
+  }
+
+  // The leaf below cell i containing (z, a), a unwrapped into the cell's azimuth range.
+  static std::int32_t descend(const Scratch& sc, std::int32_t i, double z, double a) {
+    for (;;) {
+      const auto& c = sc.cells[static_cast<std::size_t>(i)];
+      if (c.leaf()) return i;
+      while (a < c.a0) a += kTwoPi;
+      while (a >= c.a1 && a - kTwoPi >= c.a0) a -= kTwoPi;
+      const int quarter = (z >= 0.5 * (c.z0 + c.z1) ? 2 : 0) + (a >= 0.5 * (c.a0 + c.a1) ? 1 : 0);
+      i = c.child + quarter;
+    }
+  }
+
+  // The leaf cell containing (z, a) (azimuth any real), or −1 where no patch was sampled.
+  std::int32_t locate(const Scratch& sc, double z, double a) const {
+    if (z < 0.0 || z > 1.0) return -1;
+    const int k = m_fine->index(cell_centre(z, z, a, a));
+    if (k < 0) return -1;
+    const std::int32_t root = sc.patch_first[static_cast<std::size_t>(k)];
+    return root < 0 ? -1 : descend(sc, root, z, a);
+  }
+
+  // The direct sky light of a point by an adaptive quadrature over the fine sky patches. Each patch with
+  // U_p > 0 is one cell sampled at its centre (in z = sin h and A, where cells of equal size have equal
+  // solid angle). A leaf cell is refined into its 4 quarters (to TransferSettings::sky_patch_depth levels)
+  // where visibility changes: when it disagrees with an edge neighbour (across patch boundaries too: an edge
+  // that runs between two samples lies in one of the two cells), with its siblings or parent, or with a ray
+  // of the point's ray set that falls inside it (those rays are detectors only: a sliver of sky thinner than
+  // the cells shows in them). Per patch c_p = U_p Σ Ω V cos / Σ Ω cos over the leaves (open and fully blocked patches exact);
+  // the SH sky row from the same leaves, as the exact unshadowed transfer minus the blocked leaves (or the
+  // visible leaves when most is blocked).
+  //
+  // lower: the same quadrature on the patches mirrored below the horizon (ω_z → −ω_z), for the ground's
+  // T_g = Σ_p c_p (into *ground_out); no SH and no patch row then.
+  void patch_direct(Scratch& sc, const DirectionTable& t, const Vec3& o, const Vec3& n, bool inside,
+                    RTCIntersectContext& ctx, bool lower, double* sh_out,
+                    std::vector<std::pair<std::uint32_t, double>>* fine_row, double* ground_out) {
+    const SkyPatches& P = *m_fine;
+    const std::size_t count = static_cast<std::size_t>(P.count()), nc = static_cast<std::size_t>(m_nc);
+    const double zsign = lower ? -1.0 : 1.0;
+    // cos(n, mirrored ω) = (mirrored n)·ω: the lower hemisphere's U_p are the mirrored normal's.
+    const auto& U = lower ? patch_unshadowed(sc.ground_cache, P, Vec3{n.x, n.y, -n.z}) : patch_unshadowed(sc.fine_cache, P, n);
+    sc.cells.clear();
+    sc.patch_first.assign(count, -1);
+    for (std::size_t k = 0; k < count; ++k) {
+      if (!(U[k] > 0.0)) continue;
+      const auto& q = P.patch(static_cast<int>(k));
+      sc.patch_first[k] = static_cast<std::int32_t>(sc.cells.size());
+      Vec3 d = m_base_dir[k];
+      d.z *= zsign;
+      sc.cells.push_back({q.z0, q.z1, q.a0, q.a1, d, std::max(0.0, glm::dot(n, d)), static_cast<std::uint32_t>(k), 0, 1, -1});
+    }
+    trace_cells(sc, o, inside, 0, ctx);
+    const int max_depth = m_s.sky_patch_depth;
+    sc.marked.assign(sc.cells.size(), 0);
+    sc.frontier.clear();
+    auto mark = [&](std::int32_t i) {
+      if (i < 0) return;
+      auto& c = sc.cells[static_cast<std::size_t>(i)];
+      if (!c.leaf() || c.depth >= max_depth || sc.marked[static_cast<std::size_t>(i)]) return;
+      sc.marked[static_cast<std::size_t>(i)] = 1;
+      sc.frontier.push_back(static_cast<std::uint32_t>(i));
+    };
+    auto differ = [&](std::int32_t i, std::int32_t j) {
+      if (i < 0 || j < 0 || i == j) return false;
+      const auto& a = sc.cells[static_cast<std::size_t>(i)];
+      const auto& b = sc.cells[static_cast<std::size_t>(j)];
+      return a.cos > 0.0 && b.cos > 0.0 && a.visible != b.visible;
+    };
+    // Edge neighbours of a leaf, by points just across the midpoints of its four edges (a finer neighbour
+    // along an edge finds this leaf through its own probe).
+    auto check_edges = [&](std::int32_t i) {
+      const auto c = sc.cells[static_cast<std::size_t>(i)];
+      if (c.cos <= 0.0) return;
+      const double zm = 0.5 * (c.z0 + c.z1), am = 0.5 * (c.a0 + c.a1);
+      const double dz = 1e-7 * (c.z1 - c.z0), da = 1e-7 * (c.a1 - c.a0);
+      const std::int32_t nb[4] = {locate(sc, c.z0 - dz, am), locate(sc, c.z1 + dz, am), locate(sc, zm, c.a0 - da),
+                                  locate(sc, zm, c.a1 + da)};
+      for (std::int32_t j : nb)
+        if (differ(i, j)) {
+          mark(i);
+          mark(j);
+        }
+    };
+    // The detectors: the point's rays in sampled patches of this hemisphere, placed in their patch's cell.
+    sc.detectors.clear();
+    for (std::size_t k = 0; k < t.dirs.size(); ++k) {
+      if ((t.above[k] != 0) == lower || t.fine[k] < 0) continue;
+      const std::int32_t f = sc.patch_first[static_cast<std::size_t>(t.fine[k])];
+      if (f < 0) continue;
+      sc.detectors.push_back({static_cast<std::uint32_t>(k), static_cast<std::uint8_t>(sc.occluded[k] ? 0 : 1), f});
+    }
+    bool first_check = true;
+    auto check_detectors = [&] {
+      for (auto& det : sc.detectors) {
+        const auto& leaf = sc.cells[static_cast<std::size_t>(det.leaf)];
+        if (!leaf.leaf()) {
+          const Vec3& d = t.dirs[det.direction];
+          double a = std::atan2(d.x, d.y);
+          det.leaf = descend(sc, det.leaf, zsign * d.z, a);
+        } else if (!first_check) {
+          continue;  // settled: its leaf was not refined
+        }
+        const auto& c = sc.cells[static_cast<std::size_t>(det.leaf)];
+        if (c.cos > 0.0 && c.visible != det.visible) mark(det.leaf);
+      }
+      first_check = false;
+    };
+    // Base cells: edge neighbours are the neighbouring patches.
+    for (std::size_t i = 0; i < sc.cells.size(); ++i) {
+      const auto& c = sc.cells[i];
+      if (c.cos <= 0.0) continue;
+      for (int j : m_neighbours[c.patch]) {
+        const std::int32_t f = sc.patch_first[static_cast<std::size_t>(j)];
+        if (differ(static_cast<std::int32_t>(i), f)) {
+          mark(static_cast<std::int32_t>(i));
+          mark(f);
+        }
+      }
+    }
+    check_detectors();
+    while (!sc.frontier.empty()) {
+      const std::size_t first = sc.cells.size();
+      std::swap(sc.frontier, sc.next_frontier);
+      sc.frontier.clear();
+      for (std::uint32_t ci : sc.next_frontier) {
+        const auto parent = sc.cells[ci];
+        sc.cells[ci].child = static_cast<std::int32_t>(sc.cells.size());
+        for (const auto& c : quarters(parent.z0, parent.z1, parent.a0, parent.a1)) {
+          Vec3 d = cell_centre(c[0], c[1], c[2], c[3]);
+          d.z *= zsign;
+          sc.cells.push_back({c[0], c[1], c[2], c[3], d, std::max(0.0, glm::dot(n, d)), parent.patch,
+                              static_cast<std::uint8_t>(parent.depth + 1), 1, -1});
+        }
+      }
+      sc.refined_cells += sc.next_frontier.size();
+      sc.marked.resize(sc.cells.size(), 0);
+      trace_cells(sc, o, inside, first, ctx);
+      for (std::size_t g = 0; g < sc.next_frontier.size(); ++g) {
+        const std::size_t i = first + 4 * g;
+        if (mixed(sc, i, &sc.cells[sc.next_frontier[g]]))
+          for (std::size_t j = i; j < i + 4; ++j) mark(static_cast<std::int32_t>(j));
+      }
+      for (std::size_t i = first; i < sc.cells.size(); ++i) check_edges(static_cast<std::int32_t>(i));
+      check_detectors();
+    }
+    // Per patch Σ Ω V cos and Σ Ω cos over the leaves.
+    sc.patch_num.assign(count, 0.0);
+    sc.patch_den.assign(count, 0.0);
+    for (const auto& c : sc.cells) {
+      if (!c.leaf()) continue;
+      const double w = (c.z1 - c.z0) * (c.a1 - c.a0) * c.cos;
+      sc.patch_den[c.patch] += w;
+      if (c.visible) sc.patch_num[c.patch] += w;
+    }
+    // Per patch c_p; patches with U_p > 0 but no facing cell centre (a sliver beside n's horizon): one ray
+    // through the patch's most normal-facing point.
+    sc.fine_row.clear();
+    std::vector<std::uint32_t> probe_patches;
+    for (std::size_t k = 0; k < count; ++k) {
+      if (!(U[k] > 0.0)) continue;
+      if (sc.patch_den[k] > 0.0) {
+        const double c = U[k] * sc.patch_num[k] / sc.patch_den[k];
+        if (c > 0.0) sc.fine_row.emplace_back(static_cast<std::uint32_t>(k), c);
+      } else {
+        probe_patches.push_back(static_cast<std::uint32_t>(k));
+      }
+    }
+    if (!probe_patches.empty()) {
+      sc.rays.clear();
+      std::vector<std::uint32_t> which;
+      const Vec3 nm{n.x, n.y, zsign * n.z};
+      for (std::uint32_t k : probe_patches) {
+        Vec3 d = patch_probe(P, static_cast<int>(k), nm);
+        d.z *= zsign;
+        if (!inside && !m_impl.may_hit(o, d)) {
+          sc.fine_row.emplace_back(k, U[k]);
+          continue;
+        }
+        RTCRay r;
+        set_ray(r, o, d);
+        sc.rays.push_back(r);
+        which.push_back(k);
+      }
+      if (!sc.rays.empty())
+        rtcOccluded1M(m_impl.scene, &ctx, sc.rays.data(), static_cast<unsigned>(sc.rays.size()), sizeof(RTCRay));
+      sc.extra_rays += sc.rays.size();
+      for (std::size_t j = 0; j < sc.rays.size(); ++j)
+        if (sc.rays[j].tfar >= 0.0f) sc.fine_row.emplace_back(which[j], U[which[j]]);
+      std::sort(sc.fine_row.begin(), sc.fine_row.end());
+    }
+    if (lower) {
+      double g = 0.0;
+      for (const auto& [k, c] : sc.fine_row) g += c;
+      *ground_out = g;
+      return;
+    }
+    if (fine_row) *fine_row = sc.fine_row;
+    if (!sh_out) return;
+    // SH sky row: exact unshadowed minus the blocked leaves (or the visible leaves when most is blocked).
+    double blocked_mass = 0.0, total_mass = 0.0;
+    for (std::size_t k = 0; k < count; ++k) {
+      if (!(U[k] > 0.0)) continue;
+      total_mass += U[k];
+      if (sc.patch_den[k] > 0.0) blocked_mass += U[k] * (1.0 - sc.patch_num[k] / sc.patch_den[k]);
+    }
+    const bool subtract = 2.0 * blocked_mass < total_mass;
+    std::vector<double>* un = nullptr;
+    double ung = 0.0;
+    ensure_unshadowed(sc, n, un, ung);
+    for (std::size_t i = 0; i < nc; ++i) sh_out[i] = subtract ? (*un)[i] : 0.0;
+    const double sign = subtract ? -1.0 : 1.0;
+    sc.y.resize(nc);
+    for (std::size_t ci = 0; ci < sc.cells.size(); ++ci) {
+      const auto& c = sc.cells[ci];
+      if (!c.leaf() || c.cos <= 0.0 || (c.visible != 0) == subtract || !(sc.patch_den[c.patch] > 0.0)) continue;
+      const double w = sign * (c.z1 - c.z0) * (c.a1 - c.a0) * c.cos * U[c.patch] / sc.patch_den[c.patch];
+      const double* y;
+      if (c.depth == 0) {
+        y = m_base_y.data() + static_cast<std::size_t>(c.patch) * nc;
+      } else {
+        sh::evaluate_basis(m_s.bands, c.dir, sc.y);
+        y = sc.y.data();
+      }
+      for (std::size_t i = 0; i < nc; ++i) sh_out[i] += w * y[i];
     }
   }
 
@@ -273,9 +617,9 @@ class Tracer {
         const Vec3& d = t.dirs[k];
         t.fdirs[k] = {static_cast<float>(d.x), static_cast<float>(d.y), static_cast<float>(d.z)};
         t.above[k] = d.z > 0.0 ? 1 : 0;
+        if (m_fine) t.fine[k] = m_fine->index(d.z >= 0.0 ? d : Vec3{d.x, d.y, -d.z});
         if (!t.above[k]) continue;
         sh::evaluate_basis(m_s.bands, d, std::span<double>(t.basis.data() + k * static_cast<std::size_t>(m_nc), static_cast<std::size_t>(m_nc)));
-        if (m_fine) t.fine[k] = m_fine->index(d);
         if (m_coarse) t.coarse[k] = m_coarse->index(d);
       }
     };
@@ -477,8 +821,17 @@ class Tracer {
     const double ground = subtract_ground ? ung - sc.acc[nc] * invN : sc.acc[nc] * invN;
     if (spec.direct_sh) {
       std::span<double> d = direct->sky_row(p);
-      for (std::size_t i = 0; i < nc; ++i) d[i] = sh_value(i);
-      direct->ground[p] = ground;
+      if (spec.direct_fine) {
+        patch_direct(sc, t, o, n, inside, ctx, false, d.data(), &(*fine_rows)[p], nullptr);
+        double g = 0.0;
+        patch_direct(sc, t, o, n, inside, ctx, true, nullptr, nullptr, &g);
+        direct->ground[p] = g;
+      } else {
+        for (std::size_t i = 0; i < nc; ++i) d[i] = sh_value(i);
+        direct->ground[p] = ground;
+      }
+    } else if (spec.direct_fine) {
+      patch_direct(sc, t, o, n, inside, ctx, false, nullptr, &(*fine_rows)[p], nullptr);
     }
     if (row) {
       for (std::size_t i = 0; i < nc; ++i) row[i] = sh_value(i);
@@ -497,47 +850,6 @@ class Tracer {
       }
       sc.coarse_counts.clear();
     }
-    if (spec.direct_fine) {
-      const auto& u = patch_unshadowed(sc.fine_cache, *m_fine, n);
-      const std::size_t KF = u.size();
-      if (sc.fine_counts.rays.size() != KF) sc.fine_counts.resize(KF);
-      for (std::size_t k = 0; k < N; ++k) sc.fine_counts.add(t.fine[k], sc.occluded[k] == 0);
-      auto& fr = (*fine_rows)[p];
-      fr.clear();
-      // Patches with U_p > 0 that no ray sampled: one occlusion ray each (few, near n's horizon).
-      std::vector<std::uint32_t> unsampled;
-      for (std::size_t q = 0; q < KF; ++q)
-        if (u[q] > 0.0 && sc.fine_counts.rays[q] == 0) unsampled.push_back(static_cast<std::uint32_t>(q));
-      std::vector<std::uint8_t> extra_visible(unsampled.size(), 1);
-      if (!unsampled.empty()) {
-        sc.rays.resize(unsampled.size());
-        std::size_t traced = 0;
-        std::vector<std::size_t> which;
-        for (std::size_t i = 0; i < unsampled.size(); ++i) {
-          const Vec3 d = patch_probe(*m_fine, static_cast<int>(unsampled[i]), n);
-          if (!inside && !m_impl.may_hit(o, d)) continue;
-          set_ray(sc.rays[traced++], o, d);
-          which.push_back(i);
-        }
-        if (traced > 0) rtcOccluded1M(m_impl.scene, &ctx, sc.rays.data(), static_cast<unsigned>(traced), sizeof(RTCRay));
-        sc.extra_rays += traced;
-        for (std::size_t j = 0; j < traced; ++j)
-          if (sc.rays[j].tfar < 0.0f) extra_visible[which[j]] = 0;
-      }
-      std::size_t next_unsampled = 0;
-      for (std::size_t q = 0; q < KF; ++q) {
-        if (!(u[q] > 0.0)) continue;
-        const std::uint32_t r = sc.fine_counts.rays[q];
-        double c;
-        if (r > 0) {
-          c = u[q] * static_cast<double>(sc.fine_counts.visible[q]) / r;
-        } else {
-          c = extra_visible[next_unsampled++] ? u[q] : 0.0;
-        }
-        if (c > 0.0) fr.emplace_back(static_cast<std::uint32_t>(q), c);
-      }
-      sc.fine_counts.clear();
-    }
   }
 
   void report(double work) {
@@ -551,6 +863,9 @@ class Tracer {
   const TransferSettings& m_s;
   int m_nc;
   std::optional<SkyPatches> m_fine, m_coarse;
+  std::vector<std::vector<int>> m_neighbours;  // of the fine patches
+  std::vector<double> m_base_y;   // SH rows at the fine patches' cell centres
+  std::vector<Vec3> m_base_dir;   // the fine patches' cell centres (mid z, mid azimuth)
   std::atomic<bool>& m_cancel;
   const ProgressCallback& m_progress;
   double m_total_work;
@@ -672,6 +987,7 @@ TransferResult compute_transfer(const RayScene& scene, std::span<const SamplePoi
   require_in_range("sky patch subdivision (Reinhart MF)", settings.sky_patches, 0, SkyPatches::kMaxSubdivision);
   require_in_range("bounce sky patch subdivision (Reinhart MF)", settings.bounce_sky_patches, 0,
                    SkyPatches::kMaxSubdivision);
+  require_in_range("sky patch refinement depth", settings.sky_patch_depth, 1, 10);
   require_in_range("gather memory limit", static_cast<double>(settings.gather_memory_limit_bytes), 0.0, 0x1.0p40, "bytes");
   const auto t0 = std::chrono::steady_clock::now();
   const int threads = resolve_threads(settings.threads);

@@ -23,6 +23,7 @@
 #include "daylight/illuminance.hpp"
 #include "daylight/sky_basis.hpp"
 #include "daylight/study_metrics.hpp"
+#include "daylight/transfer/transfer.hpp"
 
 namespace apps {
 
@@ -43,6 +44,8 @@ struct StudySettings {
   int bounce_sky_patches = 1;  ///< Reinhart MF of the interreflected light's sky patches, [0, 32]; 0 = SH
   double sh_error_target = 1e-4;  ///< [0, 1], fraction of D_v
   dl::SkyBasisSettings basis_settings() const;
+  /// The transfer of these settings, with the sky-patch coefficients when `patches` (the study's choice).
+  dl::SensorTransferSettings transfer_settings(bool patches) const;
   void validate() const;
 };
 

@@ -126,11 +126,16 @@ struct TransferSettings {
   std::size_t point_index_offset = 0;  ///< global index of sensor 0 (shards), enters the per-point seed
   bool direct_output = true;      ///< fill TransferResult::sensors_direct (false saves one field's memory)
   /// > 0: also the sensors' direct sky light as daylight coefficients on the sky patches of this Reinhart
-  /// subdivision (sky_patches.hpp; TransferResult::sensors_direct_patches), [0, 32]. From the same rays as the
-  /// SH transfer, per patch by the ratio estimator c_p = U_p(n) · (visible rays in p)/(rays in p) with the
-  /// exact unshadowed U_p (an open or a fully blocked patch has no noise); a patch with U_p > 0 that no ray
-  /// sampled gets one extra ray through its most normal-facing point.
+  /// subdivision (sky_patches.hpp; TransferResult::sensors_direct_patches), [0, 32], by an adaptive
+  /// quadrature instead of the ray set: every patch with U_p(n) > 0 is sampled at the centres of its 2 × 2
+  /// quarter cells (in z = sin altitude and azimuth, equal solid angle); patches whose samples disagree on
+  /// visibility, and their neighbours, are refined cell by cell into 4, recursively where the 4 disagree, to
+  /// sky_patch_depth levels (cells of 1/2^depth of the patch); c_p = U_p Σ_leaves Ω V cos / Σ_leaves Ω cos
+  /// with the exact unshadowed U_p (open and fully blocked patches have no error). The sensors' SH sky row
+  /// comes from the same cells; `rays` then serves the ground below the horizon only. Deterministic (no
+  /// random numbers). Measured in references/sky_patches.md.
   int sky_patches = 0;
+  int sky_patch_depth = 4;  ///< refinement levels of the sky-patch quadrature, [1, 10]
   /// > 0: the interreflected light also on the sky patches of this subdivision, propagated through the
   /// bounces beside the SH coefficients (TransferResult::sensors_interreflected_patches), [0, 32]. The
   /// vertices' direct part uses the same ratio estimator (a patch no ray sampled takes the point's visible
@@ -150,7 +155,9 @@ struct TransferStats {
   std::uint64_t occlusion_rays = 0;
   std::uint64_t closest_hit_rays = 0;
   std::uint64_t rays_skipped_outside_bounds = 0;  ///< directions that cannot meet the scene's box
-  std::uint64_t patch_extra_rays = 0;         ///< rays for sky patches no regular ray sampled
+  std::uint64_t patch_rays = 0;               ///< occlusion rays of the sky-patch quadrature
+  std::uint64_t patch_refined_cells = 0;      ///< cells it refined
+  std::uint64_t patch_extra_rays = 0;         ///< rays for sky patches no cell centre faced
   std::uint64_t gather_entries = 0;           ///< stored (vertex, weight) pairs of the vertex gathers
   bool gathers_stored = false;                ///< vertex gathers kept (else re-traced per pass)
   int vertex_bounce_passes = 0;

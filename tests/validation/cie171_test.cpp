@@ -1,0 +1,149 @@
+// CIE 171:2006 daylight test cases 5.9, 5.11, 5.13 and 5.14 (unglazed openings, 16 skies), apps/cie171.hpp.
+//
+// The yardstick is the independent reference quadrature of apps::cie171 (the sky function integrated over the
+// opening; no transfer, sky-patch or SH code), itself checked here against closed forms (uniform sky below a
+// square roof opening, configuration factor [Howell, case B-3]) and against values printed in CIE 171:2006.
+// CIE's printed tables are known to be wrong by up to ~9 % at wall points beside the large openings (shown for
+// the uniform sky by the exact contour integral): the pipeline is therefore compared with the quadrature
+// everywhere, and the printed values are used only where they are right (the cross-checks below).
+// Tolerances in % of the unobstructed horizontal sky illuminance D_v (SC + ERC), or relative.
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+#include <gtest/gtest.h>
+
+#include "apps/cie171.hpp"
+#include "apps/study.hpp"
+#include "daylight/sky_basis.hpp"
+#include "daylight/transfer/transfer.hpp"
+
+namespace {
+
+namespace c171 = apps::cie171;
+
+constexpr double kClosedFormTol_pct = 2e-5;    // the closed forms are printed to 5 decimals
+constexpr double kPublishedTol_pct = 0.01;  // 2 printed decimals; CIE’s own values differ by up to 0.006 (L′)
+constexpr double kConvergenceRel = 1e-7;       // quadrature at tolerance 1e-7 vs 1e-11
+constexpr double kSuiteMeanRel = 0.01;         // the issue's targets: mean ≤ 1 %, worst ≤ 3 %
+constexpr double kSuiteWorstRel = 0.03;
+constexpr double kRelativeFloor_pct = 0.5;     // errors relative to max(value, 0.5 % SC)
+
+const c171::Case& find_case(const std::string& id) {
+  static const auto all = c171::cases();
+  for (const auto& c : all)
+    if (c.id == id) return c;
+  throw std::runtime_error("no case " + id);
+}
+
+c171::Point find_point(const c171::Case& c, const std::string& name) {
+  for (const auto& p : c171::points(c))
+    if (p.name == name) return p;
+  throw std::runtime_error("no point " + name);
+}
+
+}  // namespace
+
+TEST(Cie171Quadrature, UniformSkyBelowASquareRoofOpeningIsTheConfigurationFactor) {
+  // CIE type 5 is the uniform sky; SC = 100 F, F of a 1 × 1 m (4 × 4 m) square 3 m above its centre:
+  // 4 × (1/2π)[X/√(1+X²) atan(Y/√(1+X²)) + Y/√(1+Y²) atan(X/√(1+Y²))], X = Y = a/(2·3) → 3.41068 % (35.76847 %).
+  const c171::Point centre{"centre", {2.0, 2.0, 0.0}, {0.0, 0.0, 1.0}};
+  const dl::Sky uniform = c171::sky(5);
+  EXPECT_NEAR(c171::reference_percent(find_case("5.9 1x1"), centre, uniform), 3.41068, kClosedFormTol_pct);
+  EXPECT_NEAR(c171::reference_percent(find_case("5.9 4x4"), centre, uniform), 35.76847, kClosedFormTol_pct);
+}
+
+TEST(Cie171Quadrature, ReproducesThePublishedValues) {
+  for (const auto& pub : c171::published_values()) {
+    const auto& c = find_case(pub.case_id);
+    const auto p = find_point(c, pub.point);
+    const double v = c171::reference_percent(c, p, c171::sky(pub.sky_type < 0 ? 12 : pub.sky_type));
+    EXPECT_NEAR(v, pub.value_pct, kPublishedTol_pct) << pub.case_id << " " << pub.point << " sky " << pub.sky_type;
+  }
+  // The ERC of the ceiling points sees only the uniform ground: the same under every sky.
+  const auto& c = find_case("5.11 2x1");
+  const auto p = find_point(c, "M'");
+  EXPECT_NEAR(c171::reference_percent(c, p, c171::sky(1)), c171::reference_percent(c, p, c171::sky(15)), 1e-9);
+}
+
+TEST(Cie171Quadrature, ConvergesAtTheCircumsolarCuspAndTheObstructionEdges) {
+  // Points that see the sun's image (G, H under the roof light; M through the window), the overhang's and
+  // the obstruction's edges.
+  const std::pair<const char*, const char*> hard[] = {{"5.9 1x1", "G"}, {"5.9 1x1", "H"}, {"5.11 2x1", "M"},
+                                                      {"5.13 1m", "K"}, {"5.14", "B"}, {"5.14", "L"}};
+  for (int type : {8, 12, 15}) {
+    const dl::Sky sky = c171::sky(type);
+    for (const auto& [cid, pname] : hard) {
+      const auto& c = find_case(cid);
+      const auto p = find_point(c, pname);
+      const double coarse = c171::reference_percent(c, p, sky, 1e-7);
+      const double fine = c171::reference_percent(c, p, sky, 1e-11);
+      EXPECT_NEAR(coarse / fine, 1.0, kConvergenceRel) << cid << " " << pname << " sky " << type;
+    }
+  }
+}
+
+namespace {
+
+struct SuiteError {
+  double mean_rel = 0.0, worst_rel = 0.0;
+  std::string worst_at;
+  std::size_t values = 0;
+};
+
+// The pipeline with the study's default settings (one transfer per case, 16 skies evaluated) against the
+// reference quadrature, over every case, sky and point.
+SuiteError suite_error(dl::SkyBasisMode mode) {
+  apps::StudySettings settings;  // the defaults of `daylight study`
+  settings.sky_basis = mode;
+  const dl::SkyBasisProjector projector(settings.basis_settings());
+  SuiteError e;
+  double sum = 0.0;
+  for (const auto& c : c171::cases()) {
+    const auto pts = c171::points(c);
+    std::vector<dl::SamplePoint> sp;
+    for (const auto& p : pts) sp.push_back({p.position, p.normal});
+    const auto transfer = dl::compute_sensor_transfer(c171::scene(c), sp, settings.transfer_settings(true));
+    for (int type : c171::sky_types()) {
+      const dl::Sky sky = c171::sky(type);
+      const dl::SkyCoefficients coeff = projector.project(sky);
+      for (std::size_t i = 0; i < pts.size(); ++i) {
+        const double value = 100.0 * dl::illuminance_parts(transfer.sky, i, coeff, 0.0, 0.0).total_lx() /
+                             sky.horizontal_sky_illuminance_lx();
+        const double ref = c171::reference_percent(c, pts[i], sky, 1e-8);
+        const double rel = std::abs(value - ref) / std::max(ref, kRelativeFloor_pct);
+        sum += rel;
+        ++e.values;
+        if (rel > e.worst_rel) {
+          e.worst_rel = rel;
+          e.worst_at = c.id + " " + c171::sky_name(type) + " " + pts[i].name + ": " + std::to_string(value) +
+                       " % vs " + std::to_string(ref) + " %";
+        }
+      }
+    }
+  }
+  e.mean_rel = sum / static_cast<double>(e.values);
+  return e;
+}
+
+}  // namespace
+
+TEST(Cie171Suite, StudyDefaultsMeetTheTargetsOnEveryCaseSkyAndPoint) {
+  const SuiteError e = suite_error(dl::SkyBasisMode::Automatic);
+  std::printf("CIE 171 5.9/5.11/5.13/5.14, 16 skies, %zu values, study defaults: mean %.3f %%, worst %.3f %% (%s)\n",
+              e.values, 100.0 * e.mean_rel, 100.0 * e.worst_rel, e.worst_at.c_str());
+  EXPECT_LE(e.mean_rel, kSuiteMeanRel);
+  EXPECT_LE(e.worst_rel, kSuiteWorstRel) << e.worst_at;
+}
+
+TEST(Cie171Suite, ShAloneCannotMeetThem) {
+  // The reason for the sky patches: SH at the study's 3 bands misses the circumsolar peaks seen through
+  // the small openings (the issue measured a mean of 11 % and a worst of 52 %).
+  const SuiteError e = suite_error(dl::SkyBasisMode::SphericalHarmonics);
+  std::printf("same with SH only (3 bands): mean %.3f %%, worst %.3f %% (%s)\n", 100.0 * e.mean_rel,
+              100.0 * e.worst_rel, e.worst_at.c_str());
+  EXPECT_GT(e.mean_rel, 5.0 * kSuiteMeanRel);
+  EXPECT_GT(e.worst_rel, 5.0 * kSuiteWorstRel);
+}
