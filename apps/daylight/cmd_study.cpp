@@ -169,7 +169,8 @@ int run(Options o) {
                          {"max_edge_m", o.settings.max_edge_m}, {"sun_disc_samples", o.settings.sun_disc_samples},
                          {"sun_bounce_rays", o.settings.sun_bounce_rays}, {"seed", o.settings.seed},
                          {"sun_algorithm", o.sun.algorithm}, {"sky_basis", o.sky_basis},
-                         {"sky_patches_mf", o.settings.sky_patches}, {"bounce_sky_patches_mf", o.settings.bounce_sky_patches},
+                         {"sky_patches_mf", o.settings.sky_patches}, {"sky_patch_depth", o.settings.sky_patch_depth},
+                         {"bounce_sky_patches_mf", o.settings.bounce_sky_patches},
                          {"sh_error_target", o.settings.sh_error_target}};
   {
     std::size_t patch_times = 0;
@@ -408,6 +409,9 @@ apps::CommandRun setup_study(CLI::App& app) {
       ->capture_default_str();
   app.add_option("--sky-patches", o->settings.sky_patches,
                  "Reinhart subdivision MF of the direct light's sky patches (MF 4 = 2305 patches) [1, 32]")->capture_default_str();
+  app.add_option("--sky-patch-depth", o->settings.sky_patch_depth,
+                 "Refinement levels of the sky-patch quadrature where visibility changes (cells of 1/2^depth of a patch) [1, 10]")
+      ->capture_default_str();
   app.add_option("--bounce-sky-patches", o->settings.bounce_sky_patches,
                  "Reinhart subdivision MF of the interreflected light's sky patches, 0 = SH [0, 32]")->capture_default_str();
   app.add_option("--sh-error-target", o->settings.sh_error_target,

@@ -29,7 +29,6 @@ constexpr double kPublishedTol_pct = 0.01;  // 2 printed decimals; CIE’s own v
 constexpr double kConvergenceRel = 1e-7;       // quadrature at tolerance 1e-7 vs 1e-11
 constexpr double kSuiteMeanRel = 0.01;         // the issue's targets: mean ≤ 1 %, worst ≤ 3 %
 constexpr double kSuiteWorstRel = 0.03;
-constexpr double kRelativeFloor_pct = 0.5;     // errors relative to max(value, 0.5 % SC)
 
 const c171::Case& find_case(const std::string& id) {
   static const auto all = c171::cases();
@@ -87,63 +86,34 @@ TEST(Cie171Quadrature, ConvergesAtTheCircumsolarCuspAndTheObstructionEdges) {
 
 namespace {
 
-struct SuiteError {
-  double mean_rel = 0.0, worst_rel = 0.0;
-  std::string worst_at;
-  std::size_t values = 0;
-};
+const std::vector<double>& reference() {
+  static const std::vector<double> table = c171::reference_table();
+  return table;
+}
 
-// The pipeline with the study's default settings (one transfer per case, 16 skies evaluated) against the
-// reference quadrature, over every case, sky and point.
-SuiteError suite_error(dl::SkyBasisMode mode) {
+c171::SuiteResult suite(dl::SkyBasisMode mode) {
   apps::StudySettings settings;  // the defaults of `daylight study`
   settings.sky_basis = mode;
-  const dl::SkyBasisProjector projector(settings.basis_settings());
-  SuiteError e;
-  double sum = 0.0;
-  for (const auto& c : c171::cases()) {
-    const auto pts = c171::points(c);
-    std::vector<dl::SamplePoint> sp;
-    for (const auto& p : pts) sp.push_back({p.position, p.normal});
-    const auto transfer = dl::compute_sensor_transfer(c171::scene(c), sp, settings.transfer_settings(true));
-    for (int type : c171::sky_types()) {
-      const dl::Sky sky = c171::sky(type);
-      const dl::SkyCoefficients coeff = projector.project(sky);
-      for (std::size_t i = 0; i < pts.size(); ++i) {
-        const double value = 100.0 * dl::illuminance_parts(transfer.sky, i, coeff, 0.0, 0.0).total_lx() /
-                             sky.horizontal_sky_illuminance_lx();
-        const double ref = c171::reference_percent(c, pts[i], sky, 1e-8);
-        const double rel = std::abs(value - ref) / std::max(ref, kRelativeFloor_pct);
-        sum += rel;
-        ++e.values;
-        if (rel > e.worst_rel) {
-          e.worst_rel = rel;
-          e.worst_at = c.id + " " + c171::sky_name(type) + " " + pts[i].name + ": " + std::to_string(value) +
-                       " % vs " + std::to_string(ref) + " %";
-        }
-      }
-    }
-  }
-  e.mean_rel = sum / static_cast<double>(e.values);
-  return e;
+  return c171::run_suite(settings, reference());
 }
 
 }  // namespace
 
 TEST(Cie171Suite, StudyDefaultsMeetTheTargetsOnEveryCaseSkyAndPoint) {
-  const SuiteError e = suite_error(dl::SkyBasisMode::Automatic);
+  const auto e = suite(dl::SkyBasisMode::Automatic);
   std::printf("CIE 171 5.9/5.11/5.13/5.14, 16 skies, %zu values, study defaults: mean %.3f %%, worst %.3f %% (%s)\n",
-              e.values, 100.0 * e.mean_rel, 100.0 * e.worst_rel, e.worst_at.c_str());
-  EXPECT_LE(e.mean_rel, kSuiteMeanRel);
-  EXPECT_LE(e.worst_rel, kSuiteWorstRel) << e.worst_at;
+              e.values, 100.0 * e.mean_relative_error, 100.0 * e.worst_relative_error, e.worst_at.c_str());
+  EXPECT_EQ(e.values, 8u * 16u * 22u - 2u * 16u * 8u);  // 22 points per facade case, 14 per roof case
+  EXPECT_LE(e.mean_relative_error, kSuiteMeanRel);
+  EXPECT_LE(e.worst_relative_error, kSuiteWorstRel) << e.worst_at;
 }
 
 TEST(Cie171Suite, ShAloneCannotMeetThem) {
   // The reason for the sky patches: SH at the study's 3 bands misses the circumsolar peaks seen through
   // the small openings (the issue measured a mean of 11 % and a worst of 52 %).
-  const SuiteError e = suite_error(dl::SkyBasisMode::SphericalHarmonics);
-  std::printf("same with SH only (3 bands): mean %.3f %%, worst %.3f %% (%s)\n", 100.0 * e.mean_rel,
-              100.0 * e.worst_rel, e.worst_at.c_str());
-  EXPECT_GT(e.mean_rel, 5.0 * kSuiteMeanRel);
-  EXPECT_GT(e.worst_rel, 5.0 * kSuiteWorstRel);
+  const auto e = suite(dl::SkyBasisMode::SphericalHarmonics);
+  std::printf("same with SH only (3 bands): mean %.3f %%, worst %.3f %% (%s)\n", 100.0 * e.mean_relative_error,
+              100.0 * e.worst_relative_error, e.worst_at.c_str());
+  EXPECT_GT(e.mean_relative_error, 5.0 * kSuiteMeanRel);
+  EXPECT_GT(e.worst_relative_error, 5.0 * kSuiteWorstRel);
 }

@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <ctime>
 #include <functional>
 
 #include <boost/math/quadrature/gauss_kronrod.hpp>
@@ -230,6 +232,69 @@ double reference_percent(const Case& c, const Point& pt, const dl::Sky& sky, dou
     }
   }
   return 100.0 * E / sky.horizontal_sky_illuminance_lx();
+}
+
+std::vector<double> reference_table(double tol) {
+  std::vector<double> out;
+  std::vector<dl::Sky> skies;
+  for (int t : sky_types()) skies.push_back(sky(t));
+  for (const auto& c : cases()) {
+    const auto pts = points(c);
+    for (const auto& s : skies)
+      for (const auto& p : pts) out.push_back(reference_percent(c, p, s, tol));
+  }
+  return out;
+}
+
+SuiteResult run_suite(const StudySettings& settings, const std::vector<double>& reference) {
+  settings.validate();
+  const dl::SkyBasisProjector projector(settings.basis_settings());
+  const bool patches = settings.sky_basis != dl::SkyBasisMode::SphericalHarmonics;
+  SuiteResult r;
+  double sum = 0.0;
+  std::size_t at = 0;
+  std::vector<dl::Sky> skies;
+  for (int t : sky_types()) skies.push_back(sky(t));
+  for (const auto& c : cases()) {
+    const auto pts = points(c);
+    std::vector<dl::SamplePoint> sp;
+    for (const auto& p : pts) sp.push_back({p.position, p.normal});
+    const std::clock_t t0 = std::clock();
+    const auto transfer = dl::compute_sensor_transfer(scene(c), sp, settings.transfer_settings(patches));
+    const std::clock_t t1 = std::clock();
+    r.transfer_cpu_s += static_cast<double>(t1 - t0) / CLOCKS_PER_SEC;
+    for (std::size_t si = 0; si < skies.size(); ++si) {
+      const dl::Sky& s = skies[si];
+      const std::clock_t e0 = std::clock();
+      const dl::SkyCoefficients coeff = projector.project(s);
+      std::vector<double> v(pts.size());
+      for (std::size_t i = 0; i < pts.size(); ++i)
+        v[i] = 100.0 * dl::illuminance_parts(transfer.sky, i, coeff, 0.0, 0.0).total_lx() / s.horizontal_sky_illuminance_lx();
+      r.evaluate_cpu_s += static_cast<double>(std::clock() - e0) / CLOCKS_PER_SEC;
+      SuiteResult::PerCaseSky pcs{c.id, sky_name(sky_types()[si]), 0.0, 0.0};
+      for (std::size_t i = 0; i < pts.size(); ++i) {
+        if (at >= reference.size()) throw dl::InvalidArgument("CIE 171 reference table too short");
+        const double ref = reference[at++];
+        const double rel = std::abs(v[i] - ref) / std::max(ref, kRelativeFloor_pct);
+        r.values_pct.push_back(v[i]);
+        sum += rel;
+        pcs.mean_relative_error += rel / static_cast<double>(pts.size());
+        pcs.worst_relative_error = std::max(pcs.worst_relative_error, rel);
+        if (rel > r.worst_relative_error) {
+          r.worst_relative_error = rel;
+          char buf[160];
+          std::snprintf(buf, sizeof buf, "%s %s %s: %.4f %% vs %.4f %%", c.id.c_str(), pcs.sky.c_str(),
+                        pts[i].name.c_str(), v[i], ref);
+          r.worst_at = buf;
+        }
+      }
+      r.per_case_sky.push_back(pcs);
+    }
+  }
+  if (at != reference.size()) throw dl::InvalidArgument("CIE 171 reference table does not match the suite");
+  r.values = at;
+  r.mean_relative_error = sum / static_cast<double>(at);
+  return r;
 }
 
 std::vector<Published> published_values() {

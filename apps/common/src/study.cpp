@@ -32,6 +32,7 @@ void StudySettings::validate() const {
   dl::require_in_range("--sun-bounce-rays", sun_bounce_rays, 16, 65536);
   dl::require_in_range("--threads", threads, 0, 1024);
   dl::require_in_range("--sky-patches", sky_patches, 1, dl::SkyPatches::kMaxSubdivision);
+  dl::require_in_range("--sky-patch-depth", sky_patch_depth, 1, 10);
   dl::require_in_range("--bounce-sky-patches", bounce_sky_patches, 0, dl::SkyPatches::kMaxSubdivision);
   dl::require_in_range("--sh-error-target", sh_error_target, 0.0, 1.0);
 }
@@ -46,6 +47,7 @@ dl::SensorTransferSettings StudySettings::transfer_settings(bool patches) const 
   ts.seed = seed;
   ts.threads = threads;
   ts.sky_patches = patches ? sky_patches : 0;
+  ts.sky_patch_depth = sky_patch_depth;
   ts.bounce_sky_patches = patches ? bounce_sky_patches : 0;
   return ts;
 }

@@ -31,6 +31,7 @@ SensorTransfer compute_sensor_transfer(const SceneGeometry& geometry, std::span<
   ts.threads = s.threads;
   ts.point_index_offset = s.point_index_offset;
   ts.sky_patches = s.sky_patches;
+  ts.sky_patch_depth = s.sky_patch_depth;
   const double share = bounce_pass ? 0.3 : 1.0;
   auto scaled = [&](double lo, double w) {
     return ProgressCallback([&progress, lo, w](double f) { return progress ? progress(lo + w * f) : true; });

@@ -28,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/study.hpp"
 #include "daylight/conventions.hpp"
 #include "daylight/sky.hpp"
 #include "daylight/transfer/transfer.hpp"
@@ -70,6 +71,31 @@ std::vector<int> sky_types();
 /// A point may also be any other point inside the room facing the opening (tests use the one under the
 /// roof opening's centre).
 double reference_percent(const Case& c, const Point& p, const dl::Sky& sky, double relative_tolerance = 1e-9);
+
+/// The reference values of the whole suite, cases() × sky_types() × points(case), in that nesting order
+/// [% of D_v], by reference_percent at `relative_tolerance` (~3 s of CPU at 1e-8).
+std::vector<double> reference_table(double relative_tolerance = 1e-8);
+
+/// The pipeline of `daylight study` with `settings` (one sensor transfer per case, every sky evaluated in
+/// the basis the settings choose) against a reference table: errors relative to max(value, 0.5 % SC), as
+/// CIE 171's assessment uses, and the CPU time of the transfers and of the sky evaluations.
+struct SuiteResult {
+  std::size_t values = 0;
+  double mean_relative_error = 0.0, worst_relative_error = 0.0;
+  std::string worst_at;          ///< "case sky point: value vs reference"
+  double transfer_cpu_s = 0.0;   ///< all eight transfers (this process's CPU time)
+  double evaluate_cpu_s = 0.0;   ///< every sky projected and evaluated at every point
+  struct PerCaseSky {
+    std::string case_id, sky;
+    double mean_relative_error, worst_relative_error;
+  };
+  std::vector<PerCaseSky> per_case_sky;
+  std::vector<double> values_pct;  ///< the pipeline's values, in reference_table() order
+};
+SuiteResult run_suite(const StudySettings& settings, const std::vector<double>& reference);
+
+/// Relative errors are taken against max(reference, this) [% of D_v] (CIE 171's floor for small values).
+inline constexpr double kRelativeFloor_pct = 0.5;
 
 /// A value printed in CIE 171:2006 that the suite cross-checks [% of D_v].
 struct Published {

@@ -202,6 +202,7 @@ struct SensorTransferSettings {
   double max_edge_m = 0.5;    ///< refinement of the bounce mesh [m], > 0
   /// Reinhart MF of the direct light's sky-patch coefficients (pass 1), 0 = SH only, [0, 32].
   int sky_patches = 0;
+  int sky_patch_depth = 4;    ///< refinement levels of the sky-patch quadrature (TransferSettings), [1, 10]
   /// Reinhart MF of the interreflected light's sky-patch coefficients (pass 2), 0 = SH only, [0, 32].
   int bounce_sky_patches = 0;
   std::uint64_t seed = 1;
