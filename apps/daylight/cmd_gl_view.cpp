@@ -40,15 +40,18 @@ const char* const kHelp =
     "Up/Down: date +/- 1 day (Shift: 30 days) | K: sky model | T: tone operator | F: false colour | "
     "H: shadow map/vertex/off | I: interreflection | Esc: quit";
 
-const std::vector<std::string>& sky_names() {
-  static const std::vector<std::string> names = [] {
+// The skies K cycles through; "perez" only when the options give one (it needs --dni/--dhi).
+const std::vector<std::string>& sky_names(bool with_perez) {
+  static const auto make = [](bool perez) {
     std::vector<std::string> n;
     for (int t = 1; t <= 15; ++t) n.push_back("cie:" + std::to_string(t));
     for (const char* s : {"cie-overcast", "cie-clear", "cie-clear-turbid", "intermediate", "partly-overcast", "uniform"})
       n.push_back(s);
+    if (perez) n.push_back("perez");
     return n;
-  }();
-  return names;
+  };
+  static const std::vector<std::string> without = make(false), with = make(true);
+  return with_perez ? with : without;
 }
 
 struct Options {
@@ -103,7 +106,7 @@ dl::Vec3 camera_position(const Viewer& v) {
 void update_lighting(Viewer& v) {
   const auto t0 = std::chrono::steady_clock::now();
   dl::SkySpec spec = v.o->sky.spec();
-  dl::parse_sky_model_name(sky_names()[v.sky_index], spec.model, spec.cie_type);
+  dl::parse_sky_model_name(sky_names(v.o->sky.sky == "perez")[v.sky_index], spec.model, spec.cie_type);
   if (spec.cie_type == 0) spec.cie_type = 12;
   if (v.has_place) {
     v.sun = apps::resolve_sun_at(v.o->sun, dl::Instant::from_jd_ut(v.jd_ut, v.o->sun.delta_t_s), v.utc_offset_min);
@@ -154,7 +157,12 @@ void on_key(GLFWwindow* w, int key, int, int action, int mods) {
       v.lighting_dirty = true;
       break;
     }
-    case GLFW_KEY_K: v.sky_index = (v.sky_index + (shift ? sky_names().size() - 1 : 1)) % sky_names().size(); v.lighting_dirty = true; break;
+    case GLFW_KEY_K: {
+      const std::size_t n = sky_names(v.o->sky.sky == "perez").size();
+      v.sky_index = (v.sky_index + (shift ? n - 1 : 1)) % n;
+      v.lighting_dirty = true;
+      break;
+    }
     case GLFW_KEY_T: v.tone = static_cast<render::ToneOperator>((static_cast<int>(v.tone) + 1) % 4); v.tone_dirty = true; break;
     case GLFW_KEY_F: v.false_colour = !v.false_colour; v.tone_dirty = true; break;
     case GLFW_KEY_H:
@@ -272,8 +280,9 @@ int run(Options& o) {
   {
     dl::SkySpec spec = o.sky.spec();  // validates the sky options
     const std::string name = dl::sky_model_name(spec.model, spec.cie_type);
-    const auto it = std::find(sky_names().begin(), sky_names().end(), name);
-    v.sky_index = it == sky_names().end() ? 11 : static_cast<std::size_t>(it - sky_names().begin());
+    const auto& names = sky_names(spec.model == dl::SkyModelKind::Perez);
+    const auto it = std::find(names.begin(), names.end(), name);
+    v.sky_index = it == names.end() ? 11 : static_cast<std::size_t>(it - names.begin());
   }
   const apps::ResolvedSun sun0 = apps::resolve_sun(o.sun);
   v.has_place = sun0.position.has_value();

@@ -43,6 +43,7 @@ void SkySpec::validate() const {
   require_in_range("sun normal illuminance", sun_normal_illuminance_lx, 0.0, 1.5e5, "lx");
   require_in_range("ground reflectance", ground_reflectance, 0.0, 1.0);
   require_in_range("integration tolerance", integration_tolerance, 1e-14, 1e-2);
+  if (model == SkyModelKind::Perez) perez.validate();
   if (sun_model == SunIlluminanceModel::User && sun_normal_illuminance_lx > 0.0 &&
       !sky_model_has_sun(model, cie_type))
     throw InvalidArgument("sun normal illuminance = " + format_value(sun_normal_illuminance_lx) +
@@ -70,20 +71,31 @@ double diffuse_to_zenith_ratio_sr(const RelativeSkyModel& model, double relative
 }
 
 namespace {
-// Dv/Lz of a spec's relative model for this sun, integrated adaptively (validates the spec first).
-double integrated_ratio_sr(const SkySpec& spec, HorizontalAngles sun) {
+PerezConditions perez_conditions_of(const SkySpec& spec, HorizontalAngles sun, double earth_sun_distance_au) {
+  return perez_conditions(spec.perez, sun.altitude_rad, perez_eccentricity_factor(spec.perez, earth_sun_distance_au));
+}
+}  // namespace
+
+RelativeSkyModel relative_sky_model(const SkySpec& spec, HorizontalAngles sun, double earth_sun_distance_au) {
   spec.validate();
-  const RelativeSkyModel model(spec.model, spec.model == SkyModelKind::CieGeneral ? spec.cie_type : 0, sun);
-  return diffuse_to_zenith_ratio_sr(model, spec.integration_tolerance);
+  if (spec.model == SkyModelKind::Perez)
+    return RelativeSkyModel(perez_conditions_of(spec, sun, earth_sun_distance_au).distribution, sun);
+  return RelativeSkyModel(spec.model, spec.model == SkyModelKind::CieGeneral ? spec.cie_type : 0, sun);
+}
+
+namespace {
+// Dv/Lz of a spec's relative model for this sun, integrated adaptively (validates the spec first).
+double integrated_ratio_sr(const SkySpec& spec, HorizontalAngles sun, double earth_sun_distance_au) {
+  return diffuse_to_zenith_ratio_sr(relative_sky_model(spec, sun, earth_sun_distance_au), spec.integration_tolerance);
 }
 }  // namespace
 
 Sky::Sky(const SkySpec& spec, HorizontalAngles sun, double earth_sun_distance_au, double sun_angular_radius)
-    : Sky(spec, sun, earth_sun_distance_au, sun_angular_radius, integrated_ratio_sr(spec, sun)) {}
+    : Sky(spec, sun, earth_sun_distance_au, sun_angular_radius, integrated_ratio_sr(spec, sun, earth_sun_distance_au)) {}
 
 Sky::Sky(const SkySpec& spec, HorizontalAngles sun, double earth_sun_distance_au, double sun_angular_radius,
          double dv_over_lz_sr)
-    : m_spec(spec), m_sun(sun), m_model(spec.model, spec.model == SkyModelKind::CieGeneral ? spec.cie_type : 0, sun),
+    : m_spec(spec), m_sun(sun), m_model(relative_sky_model(spec, sun, earth_sun_distance_au)),
       m_distance_au(earth_sun_distance_au) {
   require_in_range("Earth-sun distance", earth_sun_distance_au, 0.9, 1.1, "AU");
   m_sun.azimuth_rad = wrap_two_pi(sun.azimuth_rad);
@@ -106,6 +118,14 @@ void Sky::init(double dv_over_lz_sr) {
   const bool with_sun = sky_model_has_sun(spec.model, spec.cie_type);
   const double h = sun.altitude_rad;
   ZenithLuminanceModel zm = spec.zenith_model;
+  double Dv_given_lx = spec.diffuse_horizontal_illuminance_lx;
+  if (spec.model == SkyModelKind::Perez) {
+    m_perez = perez_conditions_of(spec, sun, earth_sun_distance_au);
+    if (zm == ZenithLuminanceModel::Automatic) {
+      zm = ZenithLuminanceModel::FromDiffuseIlluminance;
+      Dv_given_lx = m_perez->diffuse_horizontal_illuminance_lx;
+    }
+  }
   if (zm == ZenithLuminanceModel::Automatic)
     zm = with_sun ? ZenithLuminanceModel::Karayel : ZenithLuminanceModel::KrochmannSeidl;
   switch (zm) {
@@ -115,15 +135,16 @@ void Sky::init(double dv_over_lz_sr) {
     case ZenithLuminanceModel::KrochmannSeidl: m_Lz_cd_m2 = krochmann_seidl_zenith_luminance_cd_m2(h); break;
     case ZenithLuminanceModel::Karayel: m_Lz_cd_m2 = karayel_zenith_luminance_cd_m2(h, spec.turbidity); break;
     case ZenithLuminanceModel::FromDiffuseIlluminance:
-      m_Lz_cd_m2 = spec.diffuse_horizontal_illuminance_lx / m_Dv_over_Lz_sr;  // Dv/Lz ≥ ~1.3 sr, never 0
+      m_Lz_cd_m2 = Dv_given_lx / m_Dv_over_Lz_sr;  // Dv/Lz ≥ ~1.3 sr, never 0
       break;
   }
-  m_Dv_lx = m_Lz_cd_m2 * m_Dv_over_Lz_sr;
+  // The given Dv exactly (Lz·(Dv/Lz) may differ from it in the last bit).
+  m_Dv_lx = zm == ZenithLuminanceModel::FromDiffuseIlluminance ? Dv_given_lx : m_Lz_cd_m2 * m_Dv_over_Lz_sr;
 
   if (with_sun && h > 0.0) {
-    m_E_vn_lx = spec.sun_model == SunIlluminanceModel::User
-                    ? spec.sun_normal_illuminance_lx
-                    : direct_normal_illuminance_lx(h, spec.turbidity, earth_sun_distance_au);
+    if (spec.sun_model == SunIlluminanceModel::User) m_E_vn_lx = spec.sun_normal_illuminance_lx;
+    else if (m_perez) m_E_vn_lx = m_perez->direct_normal_illuminance_lx;
+    else m_E_vn_lx = direct_normal_illuminance_lx(h, spec.turbidity, earth_sun_distance_au);
   }
   // [RadianceGensky]: uniform ground of luminance ρ_g·E_h/π (Lambertian, lit by sky and sun).
   m_Lg_cd_m2 = spec.ground_reflectance * (m_Dv_lx + horizontal_sun_illuminance_lx()) / kPi;
@@ -134,6 +155,7 @@ SkySeries::SkySeries(const SkySpec& spec, double step_deg) : m_spec(spec) {
   require_in_range("SkySeries step", step_deg, 0.05, 5.0, "deg");
   const int n = static_cast<int>(std::ceil(90.0 / step_deg));
   m_step_rad = deg_to_rad(90.0 / n);
+  if (spec.model == SkyModelKind::Perez) return;  // not tabulated (sky.hpp)
   m_ratio_sr.resize(static_cast<std::size_t>(n) + 1);
   const int type = spec.model == SkyModelKind::CieGeneral ? spec.cie_type : 0;
   for (int k = 0; k <= n; ++k) {
@@ -143,6 +165,10 @@ SkySeries::SkySeries(const SkySpec& spec, double step_deg) : m_spec(spec) {
 }
 
 double SkySeries::diffuse_to_zenith_ratio_sr(double sun_altitude_rad) const {
+  if (m_ratio_sr.empty()) {
+    const double h = std::clamp(sun_altitude_rad, -kHalfPi, kHalfPi);
+    return integrated_ratio_sr(m_spec, {h, 0.0}, 1.0);
+  }
   // Catmull–Rom through the tabulated values; clamped ends (h ≤ 0 → the horizon value, h ≥ 90° → zenith).
   const std::size_t n = m_ratio_sr.size() - 1;
   const double x = std::clamp(sun_altitude_rad / m_step_rad, 0.0, static_cast<double>(n));
@@ -163,6 +189,7 @@ double SkySeries::diffuse_to_zenith_ratio_sr(double sun_altitude_rad) const {
 
 Sky SkySeries::at(HorizontalAngles sun, double earth_sun_distance_au, double sun_angular_radius_rad) const {
   require_in_range("sun altitude", sun.altitude_rad, -kHalfPi, kHalfPi, "rad");
+  if (m_ratio_sr.empty()) return Sky(m_spec, sun, earth_sun_distance_au, sun_angular_radius_rad);
   return Sky(m_spec, sun, earth_sun_distance_au, sun_angular_radius_rad, diffuse_to_zenith_ratio_sr(sun.altitude_rad));
 }
 

@@ -43,6 +43,7 @@ bool sky_model_has_sun(SkyModelKind kind, int cie_type) {
     case SkyModelKind::CieClearTurbid:
     case SkyModelKind::Intermediate:
     case SkyModelKind::PartlyOvercast:
+    case SkyModelKind::Perez:
       return true;
   }
   return false;
@@ -57,13 +58,15 @@ std::string sky_model_name(SkyModelKind kind, int cie_type) {
     case SkyModelKind::Intermediate: return "intermediate";
     case SkyModelKind::PartlyOvercast: return "partly-overcast";
     case SkyModelKind::Uniform: return "uniform";
+    case SkyModelKind::Perez: return "perez";
   }
   return "unknown";
 }
 
 void parse_sky_model_name(std::string_view name, SkyModelKind& kind, int& cie_type) {
   static constexpr std::string_view kValid =
-      "valid: cie:1 … cie:15, cie-overcast, cie-clear, cie-clear-turbid, intermediate, partly-overcast, uniform";
+      "valid: cie:1 … cie:15, cie-overcast, cie-clear, cie-clear-turbid, intermediate, partly-overcast, uniform, "
+      "perez";
   cie_type = 0;
   if (name.rfind("cie:", 0) == 0) {
     const std::string_view digits = name.substr(4);
@@ -83,7 +86,8 @@ void parse_sky_model_name(std::string_view name, SkyModelKind& kind, int& cie_ty
   static constexpr std::pair<std::string_view, SkyModelKind> kNames[] = {
       {"cie-overcast", SkyModelKind::CieOvercast},     {"cie-clear", SkyModelKind::CieClear},
       {"cie-clear-turbid", SkyModelKind::CieClearTurbid}, {"intermediate", SkyModelKind::Intermediate},
-      {"partly-overcast", SkyModelKind::PartlyOvercast}, {"uniform", SkyModelKind::Uniform}};
+      {"partly-overcast", SkyModelKind::PartlyOvercast}, {"uniform", SkyModelKind::Uniform},
+      {"perez", SkyModelKind::Perez}};
   for (const auto& [n, k] : kNames)
     if (name == n) {
       kind = k;
@@ -105,7 +109,7 @@ double matsuura_z2(double chi_rad, double sky_altitude_rad, double z2_sun) {
 
 }  // namespace
 
-RelativeSkyModel::RelativeSkyModel(SkyModelKind kind, int cie_type, HorizontalAngles sun) : m_kind(kind) {
+void RelativeSkyModel::init_sun(HorizontalAngles sun) {
   require_finite("sun altitude (rad)", sun.altitude_rad);
   require_finite("sun azimuth (rad)", sun.azimuth_rad);
   require_in_range("sun altitude", sun.altitude_rad, -kHalfPi, kHalfPi, "rad");
@@ -113,8 +117,10 @@ RelativeSkyModel::RelativeSkyModel(SkyModelKind kind, int cie_type, HorizontalAn
   m_sun_altitude_rad = std::clamp(sun.altitude_rad, 0.0, kHalfPi);
   m_sun = direction_from_horizontal(m_sun_altitude_rad, sun.azimuth_rad);
   if (m_sun_altitude_rad == kHalfPi) m_sun = Vec3{0.0, 0.0, 1.0};
-  const double Zs = kHalfPi - m_sun_altitude_rad;
-  const double cos_Zs = m_sun.z;
+}
+
+RelativeSkyModel::RelativeSkyModel(SkyModelKind kind, int cie_type, HorizontalAngles sun) : m_kind(kind) {
+  init_sun(sun);
   switch (kind) {
     case SkyModelKind::CieGeneral: {
       const CieSkyType& t = cie_sky_type(cie_type);
@@ -143,11 +149,41 @@ RelativeSkyModel::RelativeSkyModel(SkyModelKind kind, int cie_type, HorizontalAn
       m_z1_sun = 1.35 * std::sin(2.6 * m_sun_altitude_rad + 0.316);
       m_z2_sun = m_sun_altitude_rad - 0.008;
       break;
+    case SkyModelKind::Perez:
+      throw InvalidArgument("sky perez needs its coefficients (perez1993_distribution): use "
+                            "RelativeSkyModel(PerezDistribution, sun) or relative_sky_model(SkySpec, sun)");
   }
-  if (kind == SkyModelKind::Intermediate) {
+  init_norm();
+}
+
+RelativeSkyModel::RelativeSkyModel(const PerezDistribution& perez, HorizontalAngles sun)
+    : m_kind(SkyModelKind::Perez), m_perez(perez) {
+  init_sun(sun);
+  // [Perez1993, eq. 1] in the common form with f0 = 1; guards as perez.hpp documents them.
+  m_clamp_factors = true;
+  m_f0 = 1.0; m_c = perez.c; m_d = perez.d; m_e = perez.e; m_a = perez.a; m_b = std::min(perez.b, 0.0);
+  if (perez.b >= 0.0) {
+    // Gradation constant (1 + a)⁺: it cancels in the zenith normalisation unless it is 0.
+    if (!(1.0 + perez.a > 0.0)) m_perez.degenerate = true;
+    m_a = 0.0;
+  }
+  m_norm = 1.0;
+  const double zenith_value = gradation_indicatrix(Vec3{0.0, 0.0, 1.0}, 1.0);
+  if (!(zenith_value >= kPerezMinZenithValue)) m_perez.degenerate = true;
+  if (m_perez.degenerate) {  // the uniform sky
+    m_c = 0.0; m_e = 0.0; m_a = 0.0; m_d = -1.0; m_b = -1.0;
+    return;
+  }
+  m_norm = 1.0 / zenith_value;
+}
+
+void RelativeSkyModel::init_norm() {
+  const double Zs = kHalfPi - m_sun_altitude_rad;
+  const double cos_Zs = m_sun.z;
+  if (m_kind == SkyModelKind::Intermediate) {
     // Normalised exactly at the zenith (φsky = π/2, χ = Zs) instead of the fitted Z3·Z4.
     m_norm = 1.0 / (matsuura_z1(kHalfPi, m_z1_sun) * matsuura_z2(Zs, kHalfPi, m_z2_sun));
-  } else if (kind != SkyModelKind::CieOvercast) {
+  } else if (m_kind != SkyModelKind::CieOvercast) {
     const double f_sun = m_f0 + m_c * std::exp(m_d * Zs) + m_e * cos_Zs * cos_Zs;
     const double phi_zenith = 1.0 + m_a * std::exp(m_b);
     m_norm = 1.0 / (f_sun * phi_zenith);
@@ -170,8 +206,9 @@ double RelativeSkyModel::gradation_indicatrix(const Vec3& u, double cos_Z) const
     if (m_c != 0.0) f += m_c * std::exp(m_d * std::atan2(glm::length(glm::cross(u, m_sun)), cos_chi));
     f += m_e * cos_chi * cos_chi;
   }
-  // cos Z ≤ 0 → horizon limit φ = 1 (b < 0 for every model using this form).
+  // cos Z ≤ 0 → horizon limit φ = 1 (b < 0 for every model using this form; Perez b ≥ 0 has a = 0 here).
   const double phi = (m_a != 0.0 && cos_Z > 0.0) ? 1.0 + m_a * std::exp(m_b / cos_Z) : 1.0;
+  if (m_clamp_factors) return std::max(f, 0.0) * std::max(phi, 0.0) * m_norm;
   return f * phi * m_norm;
 }
 

@@ -8,11 +8,18 @@
 // relative distribution uses the sun on the horizon (sky_models.hpp); Lz comes from the zenith model,
 // which is 0 (Igawa), max(0, ·) (Krochmann–Seidl, Karayel) or the value given. All values stay finite.
 //
+// Perez all-weather sky (SkyModelKind::Perez, perez.hpp): the hour's irradiances, dew point and day
+// (SkySpec::perez) give ε, Δ and the Perez 1993 distribution for the sun's zenith angle; by default the
+// sky is scaled so that its unobstructed Dv equals the Perez 1990 diffuse illuminance K_d·I_d (the
+// FromDiffuseIlluminance path, Lz = Dv / (Dv/Lz)), and the sun's E_vn is the Perez 1990 direct
+// illuminance K_b·I_b (as SunIlluminanceModel::User would give it). Sky::perez() reports the conditions.
+//
 // Cost: the constructor integrates Dv/Lz once (adaptive, see SkySpec::integration_tolerance);
 // luminance evaluation is a few exp/atan2 calls; SkyProjector::project is one evaluation per quadrature
 // node plus one matrix–vector product.
 
 #include <algorithm>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -26,7 +33,8 @@
 namespace dl {
 
 enum class ZenithLuminanceModel {
-  Automatic,               ///< Krochmann–Seidl for skies without a sun, Karayel for skies with one (as gensky)
+  Automatic,               ///< Krochmann–Seidl for skies without a sun, Karayel for skies with one (as gensky);
+                           ///< Perez: Dv = Perez 1990 diffuse efficacy × I_d (then as FromDiffuseIlluminance)
   User,                    ///< SkySpec::zenith_luminance_cd_m2
   Igawa,                   ///< SkySpec::clear_sky_index
   KrochmannSeidl,          ///< overcast formula
@@ -35,7 +43,8 @@ enum class ZenithLuminanceModel {
 };
 
 enum class SunIlluminanceModel {
-  LinkeTurbidity,  ///< direct_normal_illuminance_lx(h, SkySpec::turbidity, r)
+  LinkeTurbidity,  ///< direct_normal_illuminance_lx(h, SkySpec::turbidity, r); for the Perez sky, whose
+                   ///< DNI is given, the Perez 1990 direct efficacy × I_b instead
   User,            ///< SkySpec::sun_normal_illuminance_lx
 };
 
@@ -54,6 +63,8 @@ struct SkySpec {
   SunIlluminanceModel sun_model = SunIlluminanceModel::LinkeTurbidity;
   double sun_normal_illuminance_lx = 0.0;          ///< User: [0, 1.5e5] lx (only for skies with a sun)
   double ground_reflectance = 0.2;                 ///< ρ_g: [0, 1] (gensky default 0.2)
+  /// Perez only: I_b, I_d [0, 1500] W/m², dew point [−90, 40] °C, day of year [0, 366] (perez.hpp).
+  PerezInput perez;
   /// Relative tolerance of the adaptive Dv/Lz integral ([1e-14, 1e-2]; the vertical and tilted planes
   /// use 1/100 of it). On the (pessimistic) estimate: the default 1e-7 gives Dv/Lz within 2e-10 of a
   /// 1e-12 reference for all 21 models and sun altitudes 0…90°, at 0.65 ms CPU per Sky on average (up to
@@ -114,6 +125,9 @@ class Sky {
 
   const SkySpec& spec() const { return m_spec; }
   const RelativeSkyModel& relative_model() const { return m_model; }
+  /// The Perez conditions of this sky (ε, Δ, bin, efficacies, illuminances, distribution guards) for a
+  /// Perez spec, else nullptr.
+  const PerezConditions* perez() const { return m_perez ? &*m_perez : nullptr; }
   std::string model_name() const { return sky_model_name(m_spec.model, m_spec.cie_type); }
 
   friend class SkySeries;
@@ -135,6 +149,7 @@ class Sky {
   double m_Dv_lx = 0.0;
   double m_E_vn_lx = 0.0;
   double m_Lg_cd_m2 = 0.0;
+  std::optional<PerezConditions> m_perez;
 };
 
 /// Skies of one specification for many sun positions (animation frames, study time series, the viewer):
@@ -143,6 +158,8 @@ class Sky {
 /// Catmull–Rom spline, instead of integrated per Sky. With the default 0.5° step the interpolation error
 /// is < 1e-6 relative (tests/unit/sky_models_test.cpp); a Sky then costs a few µs. Below the horizon the
 /// relative models use the sun on the horizon, so Dv/Lz(h < 0) = Dv/Lz(0).
+/// Perez: not tabulated. Its distribution depends on the sun through ε, Δ and the clearness bin, which
+/// jumps with the altitude; each Sky integrates its own Dv/Lz (at() = the Sky constructor, ~1 ms).
 class SkySeries {
  public:
   /// step_deg in [0.05, 5]. Throws InvalidArgument for an invalid spec or step.
@@ -151,7 +168,7 @@ class SkySeries {
   /// The Sky for this sun (as Sky's public constructor, same validation).
   Sky at(HorizontalAngles sun, double earth_sun_distance_au = 1.0,
          double sun_angular_radius_rad = Sky::kSunRadiusFromDistance) const;
-  /// Interpolated Dv/Lz [sr] at a sun altitude [rad].
+  /// Interpolated Dv/Lz [sr] at a sun altitude [rad] (Perez: integrated, sun azimuth 0, r = 1 AU).
   double diffuse_to_zenith_ratio_sr(double sun_altitude_rad) const;
 
  private:
@@ -164,6 +181,11 @@ class SkySeries {
 /// default), with its Earth–sun distance and angular radius. Throws as solar_position and Sky do.
 Sky make_sky(const SkySpec& spec, const Instant& instant, const Location& where, const Atmosphere& air = {},
              SunAlgorithm algorithm = SunAlgorithm::Spa);
+
+/// The relative distribution of a spec for a sun: RelativeSkyModel(kind, type, sun), or for Perez the
+/// distribution of perez_conditions(spec.perez, altitude, E0) with E0 from day_of_year or the Earth–sun
+/// distance (perez.hpp). Validates the spec (throws InvalidArgument).
+RelativeSkyModel relative_sky_model(const SkySpec& spec, HorizontalAngles sun, double earth_sun_distance_au = 1.0);
 
 /// ∫_{z ≥ 0} (L/Lz) cos Z dω of a relative distribution (sr), by integrate_polar about the model sun
 /// (spherical_integration.hpp), using the mirror symmetry about the sun's vertical; relative_tolerance

@@ -15,7 +15,7 @@
 //    luminance model (zenith_luminance.hpp), which goes to 0 or stays at its documented horizon value.
 //
 // Extension below the horizon (for SH projection with the horizon in the transfer, DESIGN.md §4):
-//  - gradation models (CIE general, CIE clear/turbid, partly overcast): mirrored gradation
+//  - gradation models (CIE general, CIE clear/turbid, partly overcast, Perez): mirrored gradation
 //    φ(Z) = φ(π − Z), i.e. cos Z → |cos Z|, with the true χ in the indicatrix. exp(b/|cos Z|) is flat
 //    (all derivatives 0) at the horizon, so the extension is C∞ there;
 //  - CIE overcast (Moon & Spencer): the polynomial continuation (1 + 2 cos Z)/3 on the whole sphere. It
@@ -25,6 +25,13 @@
 //  - uniform: 1 everywhere (band 0 only);
 //  - intermediate (Matsuura): sky altitude mirrored, |π/2 − Z|, with the true χ. Z1 has a non-zero slope
 //    in the sky altitude at the horizon, so this extension is continuous but has a kink there.
+//
+// Perez all-weather sky [Perez1993, eq. 1] (coefficients and guards: perez.hpp): the same common form
+// with f0 = 1, L/Lz = lv(ζ, γ)/lv(0, Z), normalised at the zenith like every model here. Its two factors
+// are each clamped at 0 (PerezDistribution::negative_clamped), b ≥ 0 is clamped to 0 so that the
+// gradation stays flat at the horizon (gradation_clamped) and the mirrored extension smooth, and a
+// distribution without a positive zenith value is the uniform sky (degenerate). Below the horizon the
+// mirrored gradation with the true γ (γ up to π), clamped the same way.
 
 #include <array>
 #include <span>
@@ -32,10 +39,11 @@
 #include <string_view>
 
 #include "daylight/conventions.hpp"
+#include "daylight/perez.hpp"
 
 namespace dl {
 
-enum class SkyModelKind { CieGeneral, CieOvercast, CieClear, CieClearTurbid, Intermediate, PartlyOvercast, Uniform };
+enum class SkyModelKind { CieGeneral, CieOvercast, CieClear, CieClearTurbid, Intermediate, PartlyOvercast, Uniform, Perez };
 
 /// How a model is continued below the horizon for projection (see the header comment).
 enum class SkyExtension { MirroredGradation, Polynomial, Constant, MirroredAltitude };
@@ -94,9 +102,10 @@ double angle_between_rad(const Vec3& u, const Vec3& v);
 /// (the sun obscured, brightening at most), type 5 is the uniform sky and type 9 is "partly cloudy, with
 /// the obscured sun" [ISO15469, Table 1]: no sun. Types 6–8 and 10–15, the CIE clear skies, the
 /// intermediate sky (gensky +i) and the partly overcast sky have a sun. CIE overcast and uniform: none.
+/// Perez: a sun (its E_vn from the hour's direct normal irradiance, 0 when that is 0).
 bool sky_model_has_sun(SkyModelKind kind, int cie_type);
 
-/// Command-line name ("cie:12", "cie-overcast", "intermediate", ...).
+/// Command-line name ("cie:12", "cie-overcast", "intermediate", "perez", ...).
 std::string sky_model_name(SkyModelKind kind, int cie_type);
 
 /// Parses a command-line name as produced by sky_model_name(); throws InvalidArgument naming the value
@@ -108,8 +117,12 @@ void parse_sky_model_name(std::string_view name, SkyModelKind& kind, int& cie_ty
 class RelativeSkyModel {
  public:
   /// kind, cie_type (1…15, used only for CieGeneral; throws InvalidArgument otherwise) and the true sun
-  /// position (altitude in [−π/2, π/2]; below the horizon see the header comment).
+  /// position (altitude in [−π/2, π/2]; below the horizon see the header comment). Perez needs its
+  /// coefficients: throws InvalidArgument (use the constructor below or dl::relative_sky_model, sky.hpp).
   RelativeSkyModel(SkyModelKind kind, int cie_type, HorizontalAngles sun);
+  /// The Perez all-weather sky with coefficients `perez` (perez1993_distribution, normally for this sun's
+  /// zenith angle) and the true sun position (as above).
+  RelativeSkyModel(const PerezDistribution& perez, HorizontalAngles sun);
 
   SkyModelKind kind() const { return m_kind; }
   int cie_type() const { return m_cie_type; }
@@ -118,6 +131,8 @@ class RelativeSkyModel {
   const Vec3& model_sun_direction() const { return m_sun; }
   /// Solar altitude the formulas use, clamped to [0, π/2].
   double model_sun_altitude_rad() const { return m_sun_altitude_rad; }
+  /// The Perez coefficients and guard flags (kind() == Perez), else nullptr.
+  const PerezDistribution* perez_distribution() const { return m_kind == SkyModelKind::Perez ? &m_perez : nullptr; }
 
   /// L/Lz for a unit direction at or above the horizon (z ≥ 0); 0 below the horizon (no sky there).
   double relative_luminance(const Vec3& unit_dir) const;
@@ -127,6 +142,8 @@ class RelativeSkyModel {
   void extended_relative_luminance(std::span<const Vec3> dirs, std::span<double> out) const;
 
  private:
+  void init_sun(HorizontalAngles sun);
+  void init_norm();
   double gradation_indicatrix(const Vec3& u, double cos_Z) const;
   double intermediate(const Vec3& u, double sky_altitude_rad) const;
 
@@ -138,6 +155,8 @@ class RelativeSkyModel {
   // intermediate and overcast ones.
   double m_f0 = 1.0, m_c = 0.0, m_d = -1.0, m_e = 0.0, m_a = 0.0, m_b = -1.0;
   double m_norm = 1.0;
+  bool m_clamp_factors = false;  // Perez: each factor max(0, ·)
+  PerezDistribution m_perez;
   // Matsuura intermediate sky: terms that depend on the sun only.
   double m_z1_sun = 0.0;   // 1.35·sin(2.6 φsun + 0.316)
   double m_z2_sun = 0.0;   // φsun − 0.008

@@ -127,6 +127,17 @@ SkyShaderParams sky_shader_params(const dl::Sky& sky) {
     case dl::SkyModelKind::CieClearTurbid: return cie_clear_sky_params(true, lz, sun, lg);
     case dl::SkyModelKind::Intermediate: return intermediate_sky_params(lz, sun, lg);
     case dl::SkyModelKind::PartlyOvercast: return partly_overcast_sky_params(lz, sun, lg);
+    case dl::SkyModelKind::Perez: {
+      // [Perez1993, eq. 1]: the common form with f0 = 1 and the coefficients the model evaluates
+      // (sky_models.hpp: b ≥ 0 → a constant gradation, which cancels; degenerate → uniform).
+      const dl::PerezDistribution& pd = *m.perez_distribution();
+      if (pd.degenerate) return uniform_sky_params(lz, lg);
+      const bool flat = pd.b >= 0.0;
+      SkyShaderParams p = cie_general_sky_params(flat ? 0.0 : pd.a, flat ? -1.0 : pd.b, pd.c, pd.d, pd.e, lz, sun, lg);
+      p.f0 = 1.0;
+      normalise_at_zenith(p);
+      return p;
+    }
     case dl::SkyModelKind::Uniform:
     default: return uniform_sky_params(lz, lg);
   }
