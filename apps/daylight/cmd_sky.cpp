@@ -198,6 +198,30 @@ int run(const Options& o) {
   r.add("diffuse_horizontal_illuminance_lx", sky.horizontal_sky_illuminance_lx(), "lx");
   r.add("dv_over_lz_sr", sky.diffuse_to_zenith_ratio_sr(), "sr");
   r.add("sun_normal_illuminance_lx", sky.sun_normal_illuminance_lx(), "lx");
+  if (const dl::PerezConditions* pc = sky.perez()) {
+    // The Perez conditions (daylight/perez.hpp): inputs, ε, Δ, bin, W, the 1990 efficacies and illuminances.
+    r.add("perez_direct_normal_irradiance_w_m2", pc->input.direct_normal_irradiance_W_m2, "W/m2");
+    r.add("perez_diffuse_horizontal_irradiance_w_m2", pc->input.diffuse_horizontal_irradiance_W_m2, "W/m2");
+    r.add("perez_dew_point_c", pc->input.dew_point_c, "degC");
+    r.add("perez_eccentricity_factor", pc->eccentricity_factor);
+    r.add("perez_air_mass", pc->air_mass);
+    r.add("perez_clearness", pc->clearness);
+    r.add("perez_brightness", pc->brightness);
+    r.add("perez_clearness_bin", pc->bin);
+    r.add("perez_precipitable_water_cm", pc->precipitable_water_cm, "cm");
+    r.add("perez_diffuse_efficacy_lm_w", pc->diffuse_efficacy_lm_W, "lm/W");
+    r.add("perez_direct_efficacy_lm_w", pc->direct_efficacy_lm_W, "lm/W");
+    r.add("perez_global_efficacy_lm_w", pc->global_efficacy_lm_W, "lm/W");
+    r.add("perez_diffuse_horizontal_illuminance_lx", pc->diffuse_horizontal_illuminance_lx, "lx");
+    r.add("perez_direct_normal_illuminance_lx", pc->direct_normal_illuminance_lx, "lx");
+    r.add("perez_global_horizontal_illuminance_lx", pc->global_horizontal_illuminance_lx, "lx");
+    const dl::PerezDistribution& pd = *sky.relative_model().perez_distribution();
+    r.add("perez_coefficients", nlohmann::json::array({pd.a, pd.b, pd.c, pd.d, pd.e}));
+    r.add("perez_distribution_guards", std::string(pd.degenerate ? "degenerate (uniform sky)"
+                                                   : !pd.clamped() ? "none"
+                                                   : pd.gradation_clamped && pd.negative_clamped ? "b clamped to 0; negative factor clamped"
+                                                   : pd.gradation_clamped ? "b clamped to 0" : "negative factor clamped"));
+  }
   r.add("ground_reflectance", sky.ground_reflectance());
   r.add("ground_luminance_cd_m2", sky.ground_luminance_cd_m2(), "cd/m2");
   if (o.illuminance) {

@@ -15,7 +15,7 @@ void SkyOptions::add_to(CLI::App& app, const std::string& default_sky) {
   app.add_option("--sky", sky,
                  "Sky model: cie:N (N = 1…15, CIE S 011/ISO 15469 general skies), cie-overcast (Moon & "
                  "Spencer), cie-clear, cie-clear-turbid (Kittler), intermediate (Matsuura), partly-overcast, "
-                 "uniform")
+                 "uniform, perez (Perez 1993 all-weather sky from --dni/--dhi/--dew-point)")
       ->capture_default_str();
   app.add_option("--zenith-model", zenith_model,
                  "Zenith luminance model: igawa (needs --clear-sky-index), krochmann (overcast), karayel "
@@ -28,6 +28,16 @@ void SkyOptions::add_to(CLI::App& app, const std::string& default_sky) {
   app.add_option("--sun-illuminance", sun_illuminance_lx,
                  "Direct normal illuminance of the sun E_vn, lx, [0, 1.5e5] (default: Linke-turbidity model)");
   app.add_option("--ground-reflectance", ground_reflectance, "Ground reflectance ρ_g, [0, 1]")->capture_default_str();
+  app.add_option("--dni", dni_W_m2,
+                 "Direct normal irradiance I_b for --sky perez, W/m², [0, 1500]; the sun's E_vn = Perez 1990 "
+                 "direct efficacy × I_b (unless --sun-illuminance)");
+  app.add_option("--dhi", dhi_W_m2,
+                 "Diffuse horizontal irradiance I_d for --sky perez, W/m², [0, 1500]; Dv = Perez 1990 diffuse "
+                 "efficacy × I_d (unless --diffuse-illuminance or --zenith-luminance). Δ uses the Earth–sun "
+                 "distance of --time (1 AU with --sun-altitude)");
+  app.add_option("--dew-point", dew_point_c,
+                 "Dew point T_d for --sky perez (precipitable water W = exp(0.07 T_d − 0.075) cm), °C, [−90, 40]; "
+                 "default 11 (Radiance gendaymtx, W ≈ 2 cm)");
 }
 
 dl::SkySpec SkyOptions::spec() const {
@@ -64,6 +74,22 @@ dl::SkySpec SkyOptions::spec() const {
   }
   dl::require_in_range("--ground-reflectance", ground_reflectance, 0.0, 1.0);
   s.ground_reflectance = ground_reflectance;
+  if (s.model == dl::SkyModelKind::Perez) {
+    if (!dni_W_m2 || !dhi_W_m2)
+      throw InvalidArgument("--sky perez needs --dni W/m2 and --dhi W/m2 (each in [0, 1500])");
+    dl::require_in_range("--dni", *dni_W_m2, 0.0, dl::kPerezMaxIrradiance_W_m2, "W/m2");
+    dl::require_in_range("--dhi", *dhi_W_m2, 0.0, dl::kPerezMaxIrradiance_W_m2, "W/m2");
+    s.perez.direct_normal_irradiance_W_m2 = *dni_W_m2;
+    s.perez.diffuse_horizontal_irradiance_W_m2 = *dhi_W_m2;
+    if (dew_point_c) {
+      dl::require_in_range("--dew-point", *dew_point_c, dl::kPerezMinDewPointC, dl::kPerezMaxDewPointC, "degC");
+      s.perez.dew_point_c = *dew_point_c;
+    }
+    s.perez.day_of_year = 0;  // E0 from the Earth–sun distance of the sun the Sky is built with
+  } else if (dni_W_m2 || dhi_W_m2 || dew_point_c) {
+    throw InvalidArgument(std::string(dni_W_m2 ? "--dni" : dhi_W_m2 ? "--dhi" : "--dew-point") +
+                          " is only for --sky perez (sky is " + sky + ")");
+  }
   s.validate();
   return s;
 }

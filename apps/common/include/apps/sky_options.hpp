@@ -3,7 +3,9 @@
 // `animate`), so that one spelling, one default and one valid range hold everywhere.
 //
 //   --sky NAME                 cie:N (N = 1…15), cie-overcast, cie-clear, cie-clear-turbid, intermediate,
-//                              partly-overcast, uniform
+//                              partly-overcast, uniform, perez
+//   --dni W_M2 --dhi W_M2 [--dew-point C]   the hour's irradiances for --sky perez (required there, refused
+//                              for the other skies); level and sun from the Perez 1990 efficacies
 //   --zenith-luminance CD_M2   | --zenith-model igawa --clear-sky-index K | krochmann | karayel --turbidity T
 //                              | --diffuse-illuminance LX        (absolute level; default as gensky)
 //   --sun-illuminance LX       direct normal illuminance E_vn instead of the Linke-turbidity model
@@ -33,6 +35,9 @@ struct SkyOptions {
   std::optional<double> diffuse_illuminance_lx;
   std::optional<double> sun_illuminance_lx;
   double ground_reflectance = 0.2;
+  std::optional<double> dni_W_m2;      ///< --dni, Perez only
+  std::optional<double> dhi_W_m2;      ///< --dhi, Perez only
+  std::optional<double> dew_point_c;   ///< --dew-point, Perez only (default dl::kPerezDefaultDewPointC)
 
   /// Adds the options to `app`; `default_sky` is the --sky default shown in --help.
   void add_to(CLI::App& app, const std::string& default_sky = "cie-overcast");
