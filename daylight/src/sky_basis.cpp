@@ -29,6 +29,9 @@ void SkyBasisSettings::validate() const {
   require_in_range("direct-light sky patches (Reinhart MF)", direct_patches, 1, SkyPatches::kMaxSubdivision);
   require_in_range("interreflected-light sky patches (Reinhart MF)", interreflected_patches, 0,
                    SkyPatches::kMaxSubdivision);
+  if (interreflected_patches > 0 && direct_patches % interreflected_patches != 0)
+    throw InvalidArgument("interreflected-light sky patches MF = " + std::to_string(interreflected_patches) +
+                          " must divide the direct-light sky patches MF = " + std::to_string(direct_patches));
   require_in_range("SH error target (fraction of the horizontal sky illuminance)", sh_error_target, 0.0, 1.0);
 }
 
@@ -42,7 +45,13 @@ SkyBasisSettings validated(const SkyBasisSettings& s) {
 SkyBasisProjector::SkyBasisProjector(const SkyBasisSettings& settings)
     : m_settings(validated(settings)), m_sh(settings.bands), m_direct(SkyPatches(settings.direct_patches)) {
   m_direct.tabulate_sh(settings.bands);
-  if (settings.interreflected_patches > 0) m_interreflected.emplace(SkyPatches(settings.interreflected_patches));
+  const SkyPatches& fine = m_direct.patches();
+  for (const auto& p : fine.patches()) m_direct_omega.push_back(p.solid_angle_sr);
+  if (settings.interreflected_patches > 0) {
+    m_interreflected.emplace(settings.direct_patches, settings.direct_patches / settings.interreflected_patches);
+    for (int k = 0; k < fine.count(); ++k) m_group_of.push_back(m_interreflected->index(fine.centre(k)));
+    for (const auto& p : m_interreflected->patches()) m_group_omega.push_back(p.solid_angle_sr);
+  }
 }
 
 bool SkyBasisProjector::sh_meets_target(const Sky& sky, double* bound_out) const {
@@ -69,8 +78,11 @@ SkyCoefficients SkyBasisProjector::project(const Sky& sky) const {
     r.direct_patches_cd_m2.resize(static_cast<std::size_t>(m_direct.patches().count()));
     r.patch_error_bound_lx = m_direct.project(sky, r.direct_patches_cd_m2).patch_error_bound_lx;
     if (m_interreflected) {
-      r.interreflected_patches_cd_m2.resize(static_cast<std::size_t>(m_interreflected->patches().count()));
-      m_interreflected->project(sky, r.interreflected_patches_cd_m2);
+      auto& g = r.interreflected_patches_cd_m2;
+      g.assign(static_cast<std::size_t>(m_interreflected->count()), 0.0);
+      for (std::size_t k = 0; k < m_group_of.size(); ++k)
+        g[static_cast<std::size_t>(m_group_of[k])] += m_direct_omega[k] * r.direct_patches_cd_m2[k];
+      for (std::size_t q = 0; q < g.size(); ++q) g[q] /= m_group_omega[q];
     }
   }
   return r;

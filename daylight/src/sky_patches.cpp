@@ -93,22 +93,33 @@ void piece_nodes(const Piece& p, const std::vector<double>& gx, const std::vecto
 
 }  // namespace
 
-SkyPatches::SkyPatches(int subdivision) : m_mf(subdivision) {
+SkyPatches::SkyPatches(int subdivision, int group) : m_mf(subdivision), m_group(group) {
   require_in_range("sky patch subdivision (Reinhart MF)", subdivision, 1, kMaxSubdivision);
-  const int rows_below_cap = 7 * m_mf;
-  m_alpha_rad = kHalfPi / (7.0 * m_mf + 0.5);
+  require_in_range("sky patch group", group, 1, subdivision);
+  if (subdivision % group != 0)
+    throw InvalidArgument("sky patch group = " + std::to_string(group) + " must divide the subdivision MF = " +
+                          std::to_string(subdivision));
+  const double alpha = kHalfPi / (7.0 * m_mf + 0.5);  // the fine rows' height
+  const int rows_below_cap = 7 * m_mf / m_group;
+  const int m = m_mf / m_group;                       // columns per Tregenza column
+  m_alpha_rad = m_group * alpha;
   for (int r = 0; r < rows_below_cap; ++r) {
-    const int n = m_mf * kTregenzaRow[static_cast<std::size_t>(r / m_mf)];
+    const int n = m * kTregenzaRow[static_cast<std::size_t>(r / m)];
     const double width = kTwoPi / n;
+    // Column 0 of the fine row is centred on north; a group starts where its first fine column does.
+    const double start = -0.5 * kTwoPi / (m_mf * kTregenzaRow[static_cast<std::size_t>(r / m)]);
     const double z0 = std::sin(r * m_alpha_rad), z1 = std::sin((r + 1) * m_alpha_rad);
     m_row_offset.push_back(count());
     m_row_width.push_back(width);
+    m_row_start.push_back(start);
     for (int c = 0; c < n; ++c)
-      m_patches.push_back({z0, z1, (c - 0.5) * width, (c + 0.5) * width, width * (z1 - z0), r});
+      m_patches.push_back({z0, z1, start + c * width, start + (c + 1) * width, width * (z1 - z0), r});
   }
   const double zc = std::sin(rows_below_cap * m_alpha_rad);
+  m_cap_altitude_rad = rows_below_cap * m_alpha_rad;
   m_row_offset.push_back(count());
   m_row_width.push_back(kTwoPi);
+  m_row_start.push_back(0.0);
   m_patches.push_back({zc, 1.0, 0.0, kTwoPi, kTwoPi * (1.0 - zc), rows_below_cap});
   m_row_offset.push_back(count());
 }
@@ -123,14 +134,15 @@ Vec3 SkyPatches::centre(int k) const {
 int SkyPatches::index(const Vec3& u) const {
   if (!(u.z >= 0.0)) return -1;
   const double alt = std::atan2(u.z, std::hypot(u.x, u.y));
-  const int r = std::min(static_cast<int>(alt / m_alpha_rad), rows() - 1);
-  if (r == rows() - 1) return count() - 1;
+  if (alt >= m_cap_altitude_rad) return count() - 1;
+  const int r = std::min(static_cast<int>(alt / m_alpha_rad), rows() - 2);
   double a = std::atan2(u.x, u.y);  // clockwise from north, (−π, π]
   if (a < 0.0) a += kTwoPi;
-  const int n = m_row_offset[static_cast<std::size_t>(r) + 1] - m_row_offset[static_cast<std::size_t>(r)];
-  int c = static_cast<int>(std::floor(a / m_row_width[static_cast<std::size_t>(r)] + 0.5));
+  const auto rs = static_cast<std::size_t>(r);
+  const int n = m_row_offset[rs + 1] - m_row_offset[rs];
+  int c = static_cast<int>(std::floor((a - m_row_start[rs]) / m_row_width[rs]));
   if (c >= n) c -= n;
-  return m_row_offset[static_cast<std::size_t>(r)] + std::clamp(c, 0, n - 1);
+  return m_row_offset[rs] + std::clamp(c, 0, n - 1);
 }
 
 void SkyPatches::unshadowed_coefficients(const Vec3& n, std::span<double> out) const {

@@ -167,11 +167,12 @@ double PatchField::transferred_luminance_cd_m2(std::size_t point, std::span<cons
 
 bool PatchField::consistent() const {
   if (points == 0) return offsets.size() <= 1 && patch.empty() && value.empty();
-  if (subdivision < 1 || subdivision > SkyPatches::kMaxSubdivision) return false;
+  if (subdivision < 1 || subdivision > SkyPatches::kMaxSubdivision || group < 1 || subdivision % group != 0) return false;
   if (offsets.size() != points + 1 || offsets.front() != 0 || offsets.back() != value.size() ||
       patch.size() != value.size())
     return false;
-  const std::uint32_t count = 144u * static_cast<std::uint32_t>(subdivision * subdivision) + 1u;
+  const auto m = static_cast<std::uint32_t>(subdivision / group);
+  const std::uint32_t count = 144u * m * m + 1u;
   for (std::size_t p = 0; p < points; ++p) {
     if (offsets[p] > offsets[p + 1]) return false;
     for (std::size_t i = offsets[p]; i < offsets[p + 1]; ++i) {
@@ -188,9 +189,10 @@ void append_points(PatchField& field, const PatchField& other) {
     field = other;
     return;
   }
-  if (field.subdivision != other.subdivision)
-    throw InvalidArgument("cannot append sky-patch transfer of subdivision " + std::to_string(other.subdivision) +
-                          " to one of subdivision " + std::to_string(field.subdivision));
+  if (field.subdivision != other.subdivision || field.group != other.group)
+    throw InvalidArgument("cannot append sky-patch transfer of subdivision " + std::to_string(other.subdivision) + "/" +
+                          std::to_string(other.group) + " to one of subdivision " + std::to_string(field.subdivision) +
+                          "/" + std::to_string(field.group));
   const std::uint64_t base = field.offsets.back();
   for (std::size_t p = 1; p < other.offsets.size(); ++p) field.offsets.push_back(base + other.offsets[p]);
   field.patch.insert(field.patch.end(), other.patch.begin(), other.patch.end());

@@ -235,3 +235,32 @@ TEST(SkyPatches, ErrorBoundsAreZeroWhereTheRepresentationIsExact) {
   EXPECT_GT(sh_bound, 0.05 * clear.horizontal_sky_illuminance_lx());  // 3-band SH of a clear sky is poor
   EXPECT_LT(patch_bound, 0.2 * sh_bound);
 }
+
+TEST(SkyPatches, GroupsAreExactUnionsOfTheFinePatches) {
+  // SkyPatches(4, 4): 145 groups of 4 × 4 MF-4 patches (the cap alone); SkyPatches(4, 2): 577 of 2 × 2.
+  for (auto [group, count] : {std::pair{4, 145}, {2, 577}, {1, 2305}}) {
+    const SkyPatches fine(4), groups(4, group);
+    ASSERT_EQ(groups.count(), count);
+    std::vector<double> omega(static_cast<std::size_t>(groups.count()), 0.0);
+    std::vector<int> members(omega.size(), 0);
+    for (int k = 0; k < fine.count(); ++k) {
+      const int g = groups.index(fine.centre(k));
+      ASSERT_GE(g, 0);
+      const auto& f = fine.patch(k);
+      const auto& q = groups.patch(g);
+      EXPECT_GE(f.z0, q.z0 - 1e-15);
+      EXPECT_LE(f.z1, q.z1 + 1e-15);
+      if (k != fine.count() - 1) {
+        EXPECT_GE(f.a0, q.a0 - 1e-12) << k;
+        EXPECT_LE(f.a1, q.a1 + 1e-12) << k;
+      }
+      omega[static_cast<std::size_t>(g)] += f.solid_angle_sr;
+      ++members[static_cast<std::size_t>(g)];
+    }
+    for (int g = 0; g < groups.count(); ++g) {
+      EXPECT_NEAR(omega[static_cast<std::size_t>(g)], groups.patch(g).solid_angle_sr, kSolidAngleTol_sr) << g;
+      EXPECT_EQ(members[static_cast<std::size_t>(g)], g == groups.count() - 1 ? 1 : group * group) << g;
+    }
+  }
+  EXPECT_THROW(SkyPatches(4, 3), InvalidArgument);
+}

@@ -62,7 +62,10 @@ struct SkyCoefficients {
 struct SkyBasisSettings {
   int bands = 3;                  ///< SH bands, [1, 16]
   int direct_patches = 4;         ///< Reinhart MF of the direct light's patches, [1, 32]
-  int interreflected_patches = 1; ///< Reinhart MF of the interreflected light's patches, [0, 32]; 0 = SH
+  /// Reinhart MF of the interreflected light's patches, [0, 32], dividing direct_patches: its patches are
+  /// groups of the direct ones, so their means are Ω-weighted sums of the direct means (no more sky
+  /// evaluations); 0 = the interreflected light in SH.
+  int interreflected_patches = 1;
   SkyBasisMode mode = SkyBasisMode::Automatic;
   double sh_error_target = 1e-4;  ///< B_SH / D_v at or below which SH is used (Automatic), [0, 1]
   void validate() const;          ///< InvalidArgument naming the field, value and range
@@ -82,7 +85,9 @@ class SkyBasisProjector {
   SkyBasisSettings m_settings;
   SkyProjector m_sh;
   SkyPatchProjector m_direct;
-  std::optional<SkyPatchProjector> m_interreflected;
+  std::optional<SkyPatches> m_interreflected;       // the groups
+  std::vector<int> m_group_of;                       // direct patch → its group
+  std::vector<double> m_direct_omega, m_group_omega; // solid angles [sr]
 };
 
 /// A sensor's illuminance split by source [lx]: sky and ground = direct light of the sky and of the ground

@@ -34,8 +34,11 @@ class Sky;
 class SkyPatches {
  public:
   static constexpr int kMaxSubdivision = 32;  ///< 147 457 patches
-  /// subdivision = Reinhart MF in [1, kMaxSubdivision]; InvalidArgument otherwise.
-  explicit SkyPatches(int subdivision);
+  /// subdivision = Reinhart MF in [1, kMaxSubdivision]; InvalidArgument otherwise. group g > 1: the patches
+  /// are the unions of g × g patches of that subdivision (g consecutive rows × g consecutive columns; g must
+  /// divide MF; the polar cap stays as it is): 144 (MF/g)² + 1 patches nested exactly in the fine ones, e.g.
+  /// (4, 4) gives a Tregenza-like 145 whose means are Ω-weighted sums of the MF 4 means.
+  explicit SkyPatches(int subdivision, int group = 1);
 
   struct Patch {
     double z0, z1;    ///< sin of the lower and upper altitude
@@ -45,6 +48,7 @@ class SkyPatches {
   };
 
   int subdivision() const { return m_mf; }
+  int group() const { return m_group; }
   int count() const { return static_cast<int>(m_patches.size()); }
   int rows() const { return static_cast<int>(m_row_offset.size()) - 1; }
   double row_height_rad() const { return m_alpha_rad; }
@@ -55,6 +59,7 @@ class SkyPatches {
 
   /// The patch containing a unit direction, or −1 below the horizon (z < 0). z = 0 belongs to row 0, the
   /// zenith to the cap; azimuths on a column boundary go to the clockwise neighbour.
+  /// A fine patch's centre lies in exactly one group: grouped.index(fine.centre(k)) maps fine to group.
   int index(const Vec3& unit_dir) const;
 
   /// U_p(n) = (1/π) ∫_p max(n·ω, 0) dω for every patch, into out (size count()): exact in azimuth (closed
@@ -64,10 +69,13 @@ class SkyPatches {
 
  private:
   int m_mf;
-  double m_alpha_rad;
+  int m_group = 1;
+  double m_alpha_rad;         // row height (of the groups)
+  double m_cap_altitude_rad;  // lower edge of the polar cap
   std::vector<Patch> m_patches;
   std::vector<int> m_row_offset;    // first patch of each row, plus the total
   std::vector<double> m_row_width;  // azimuth width of a row's patches [rad]
+  std::vector<double> m_row_start;  // azimuth where column 0 of a row starts [rad] (negative: it straddles north)
 };
 
 /// Patch-mean luminance of a sky, L̄_p = (1/Ω_p) ∫_p L dω [cd/m²] (the sky without its sun disc: the sun

@@ -115,6 +115,7 @@ void append_points(TransferField& field, const TransferField& other);
 /// Memory: 12 bytes per stored coefficient (a sensor under a window stores the patches it sees).
 struct PatchField {
   int subdivision = 0;  ///< Reinhart MF (sky_patches.hpp), ≥ 1; 0 = empty field
+  int group = 1;        ///< patches are groups of group × group patches of the subdivision (SkyPatches)
   std::size_t points = 0;
   std::vector<std::uint64_t> offsets;  ///< points + 1 entries; row p is [offsets[p], offsets[p+1])
   std::vector<std::uint32_t> patch;    ///< patch index per stored coefficient
@@ -128,7 +129,7 @@ struct PatchField {
   bool consistent() const;
 };
 
-/// Appends `other`'s points after `field`'s (same subdivision; InvalidArgument otherwise). An empty field
+/// Appends `other`'s points after `field`'s (same subdivision and group; InvalidArgument otherwise). An empty field
 /// takes `other`'s subdivision.
 void append_points(PatchField& field, const PatchField& other);
 

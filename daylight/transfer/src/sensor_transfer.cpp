@@ -48,7 +48,15 @@ SensorTransfer compute_sensor_transfer(const SceneGeometry& geometry, std::span<
     ts.seed = s.seed + 1;
     ts.vertex_output = s.vertex_output;
     ts.sky_patches = 0;
-    ts.bounce_sky_patches = s.bounce_sky_patches;
+    // The interreflected patches are groups of the direct ones (their means are sums of the direct means).
+    if (s.bounce_sky_patches > 0) {
+      const int fine = s.sky_patches > 0 ? s.sky_patches : s.bounce_sky_patches;
+      if (fine % s.bounce_sky_patches != 0)
+        throw InvalidArgument("bounce sky patches MF = " + std::to_string(s.bounce_sky_patches) +
+                              " must divide the sky patches MF = " + std::to_string(fine));
+      ts.bounce_sky_patches = fine;
+      ts.bounce_sky_patch_group = fine / s.bounce_sky_patches;
+    }
     ts.direct_output = false;
     TransferResult b = compute_transfer(*out.scene, sensors, ts, scaled(share, 1.0 - share));
     out.bounce_stats = b.stats;

@@ -228,7 +228,7 @@ class Tracer {
       m_fine.emplace(s.sky_patches);
       build_patch_tables();
     }
-    if (s.bounce_sky_patches > 0) m_coarse.emplace(s.bounce_sky_patches);
+    if (s.bounce_sky_patches > 0) m_coarse.emplace(s.bounce_sky_patches, s.bounce_sky_patch_group);
   }
 
   // Layout of a propagated row: SH coefficients, coarse sky patches, ground.
@@ -899,9 +899,11 @@ Points make_vertex_points(const RayScene& scene) {
 }
 
 // Sparse rows (patch, value) per point → PatchField.
-PatchField to_patch_field(int subdivision, const std::vector<std::vector<std::pair<std::uint32_t, double>>>& rows) {
+PatchField to_patch_field(int subdivision, int group,
+                          const std::vector<std::vector<std::pair<std::uint32_t, double>>>& rows) {
   PatchField f;
   f.subdivision = subdivision;
+  f.group = group;
   f.points = rows.size();
   f.offsets.reserve(rows.size() + 1);
   f.offsets.push_back(0);
@@ -917,7 +919,7 @@ PatchField to_patch_field(int subdivision, const std::vector<std::vector<std::pa
 
 // Splits rows [SH | coarse | ground] into a TransferField (SH + ground) and, when coarse > 0, a PatchField.
 void split_rows(const std::vector<double>& rows, std::size_t points, int bands, std::size_t coarse, int subdivision,
-                TransferField& sh_out, PatchField* patches_out) {
+                int group, TransferField& sh_out, PatchField* patches_out) {
   const std::size_t nc = static_cast<std::size_t>(bands * bands), R = nc + coarse + 1;
   sh_out = TransferField(bands, points);
   std::vector<std::vector<std::pair<std::uint32_t, double>>> sparse(patches_out ? points : 0);
@@ -929,7 +931,7 @@ void split_rows(const std::vector<double>& rows, std::size_t points, int bands, 
       for (std::size_t q = 0; q < coarse; ++q)
         if (r[nc + q] != 0.0) sparse[p].emplace_back(static_cast<std::uint32_t>(q), r[nc + q]);
   }
-  if (patches_out) *patches_out = to_patch_field(subdivision, sparse);
+  if (patches_out) *patches_out = to_patch_field(subdivision, group, sparse);
 }
 
 }  // namespace
@@ -987,6 +989,10 @@ TransferResult compute_transfer(const RayScene& scene, std::span<const SamplePoi
   require_in_range("sky patch subdivision (Reinhart MF)", settings.sky_patches, 0, SkyPatches::kMaxSubdivision);
   require_in_range("bounce sky patch subdivision (Reinhart MF)", settings.bounce_sky_patches, 0,
                    SkyPatches::kMaxSubdivision);
+  require_in_range("bounce sky patch group", settings.bounce_sky_patch_group, 1, SkyPatches::kMaxSubdivision);
+  if (settings.bounce_sky_patches > 0 && settings.bounce_sky_patches % settings.bounce_sky_patch_group != 0)
+    throw InvalidArgument("bounce sky patch group = " + std::to_string(settings.bounce_sky_patch_group) +
+                          " must divide the bounce sky patch subdivision = " + std::to_string(settings.bounce_sky_patches));
   require_in_range("sky patch refinement depth", settings.sky_patch_depth, 1, 10);
   require_in_range("gather memory limit", static_cast<double>(settings.gather_memory_limit_bytes), 0.0, 0x1.0p40, "bytes");
   const auto t0 = std::chrono::steady_clock::now();
@@ -1063,7 +1069,7 @@ TransferResult compute_transfer(const RayScene& scene, std::span<const SamplePoi
     }
     tracer.run(sp, spec, &direct, &fine_rows, nullptr);
     if (bounces > 0) {
-      split_rows(gathered, S, s.bands, K, s.bounce_sky_patches, res.sensors_interreflected,
+      split_rows(gathered, S, s.bands, K, s.bounce_sky_patches, s.bounce_sky_patch_group, res.sensors_interreflected,
                  K ? &res.sensors_interreflected_patches : nullptr);
       res.sensors = direct;
       for (std::size_t i = 0; i < res.sensors.sky.size(); ++i) res.sensors.sky[i] += res.sensors_interreflected.sky[i];
@@ -1072,8 +1078,8 @@ TransferResult compute_transfer(const RayScene& scene, std::span<const SamplePoi
       res.sensors = direct;
     }
     if (s.direct_output) res.sensors_direct = std::move(direct);
-    if (s.sky_patches > 0) res.sensors_direct_patches = to_patch_field(s.sky_patches, fine_rows);
-    if (s.vertex_output) split_rows(X, V, s.bands, K, 0, res.vertices, nullptr);
+    if (s.sky_patches > 0) res.sensors_direct_patches = to_patch_field(s.sky_patches, 1, fine_rows);
+    if (s.vertex_output) split_rows(X, V, s.bands, K, 0, 1, res.vertices, nullptr);
     tracer.add_stats(st);
   });
   st.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -141,6 +141,9 @@ struct TransferSettings {
   /// vertices' direct part uses the same ratio estimator (a patch no ray sampled takes the point's visible
   /// fraction of the sky).
   int bounce_sky_patches = 0;
+  /// The interreflected light's patches are the unions of group × group patches of bounce_sky_patches
+  /// (SkyPatches(bounce_sky_patches, group)), nested in the direct light's; [1, 32], must divide it.
+  int bounce_sky_patch_group = 1;
   /// The interreflection gathers of the mesh vertices are traced once and kept (merged per vertex) when
   /// they fit in this many bytes; otherwise they are traced again in every bounce pass (same rays, same
   /// results, more time). [0, 2⁴⁰]
@@ -203,7 +206,8 @@ struct SensorTransferSettings {
   /// Reinhart MF of the direct light's sky-patch coefficients (pass 1), 0 = SH only, [0, 32].
   int sky_patches = 0;
   int sky_patch_depth = 4;    ///< refinement levels of the sky-patch quadrature (TransferSettings), [1, 10]
-  /// Reinhart MF of the interreflected light's sky-patch coefficients (pass 2), 0 = SH only, [0, 32].
+  /// Reinhart MF of the interreflected light's sky-patch coefficients (pass 2), 0 = SH only, [0, 32]: the
+  /// unions of (sky_patches / bounce_sky_patches)² direct-light patches, so it must divide sky_patches.
   int bounce_sky_patches = 0;
   std::uint64_t seed = 1;
   int threads = 0;
