@@ -170,6 +170,7 @@ int run(Options o) {
                          {"sun_bounce_rays", o.settings.sun_bounce_rays}, {"seed", o.settings.seed},
                          {"sun_algorithm", o.sun.algorithm}, {"sky_basis", o.sky_basis},
                          {"sky_patches_mf", o.settings.sky_patches}, {"sky_patch_depth", o.settings.sky_patch_depth},
+                         {"sky_patch_rays", o.settings.sky_patch_rays},
                          {"bounce_sky_patches_mf", o.settings.bounce_sky_patches},
                          {"sh_error_target", o.settings.sh_error_target}};
   {
@@ -411,6 +412,9 @@ apps::CommandRun setup_study(CLI::App& app) {
                  "Reinhart subdivision MF of the direct light's sky patches (MF 4 = 2305 patches) [1, 32]")->capture_default_str();
   app.add_option("--sky-patch-depth", o->settings.sky_patch_depth,
                  "Refinement levels of the sky-patch quadrature where visibility changes (cells of 1/2^depth of a patch) [1, 10]")
+      ->capture_default_str();
+  app.add_option("--sky-patch-rays", o->settings.sky_patch_rays,
+                 "With sky patches: rays per sensor that detect slivers of sky for the patch quadrature (instead of --rays) [16, 1048576]")
       ->capture_default_str();
   app.add_option("--bounce-sky-patches", o->settings.bounce_sky_patches,
                  "Reinhart subdivision MF of the interreflected light's sky patches, 0 = SH [0, 32]")->capture_default_str();

@@ -112,6 +112,7 @@ SkyPatches::SkyPatches(int subdivision, int group) : m_mf(subdivision), m_group(
     m_row_offset.push_back(count());
     m_row_width.push_back(width);
     m_row_start.push_back(start);
+    m_row_z0.push_back(z0);
     for (int c = 0; c < n; ++c)
       m_patches.push_back({z0, z1, start + c * width, start + (c + 1) * width, width * (z1 - z0), r});
   }
@@ -120,6 +121,7 @@ SkyPatches::SkyPatches(int subdivision, int group) : m_mf(subdivision), m_group(
   m_row_offset.push_back(count());
   m_row_width.push_back(kTwoPi);
   m_row_start.push_back(0.0);
+  m_row_z0.push_back(zc);
   m_patches.push_back({zc, 1.0, 0.0, kTwoPi, kTwoPi * (1.0 - zc), rows_below_cap});
   m_row_offset.push_back(count());
 }
@@ -143,6 +145,19 @@ int SkyPatches::index(const Vec3& u) const {
   int c = static_cast<int>(std::floor((a - m_row_start[rs]) / m_row_width[rs]));
   if (c >= n) c -= n;
   return m_row_offset[rs] + std::clamp(c, 0, n - 1);
+}
+
+int SkyPatches::index_za(double z, double a) const {
+  if (!(z >= 0.0 && z <= 1.0)) return -1;
+  // The last row whose lower bound is ≤ z (the first row's is 0).
+  const auto it = std::upper_bound(m_row_z0.begin(), m_row_z0.end(), z);
+  const auto r = static_cast<std::size_t>(std::max<std::ptrdiff_t>(0, (it - m_row_z0.begin()) - 1));
+  if (r + 1 == m_row_z0.size()) return count() - 1;
+  const int n = m_row_offset[r + 1] - m_row_offset[r];
+  const double u = (a - m_row_start[r]) / m_row_width[r];
+  int c = static_cast<int>(std::floor(u)) % n;
+  if (c < 0) c += n;
+  return m_row_offset[r] + c;
 }
 
 void SkyPatches::unshadowed_coefficients(const Vec3& n, std::span<double> out) const {

@@ -63,17 +63,17 @@ int main(int argc, char** argv) {
     st.s.sky_basis = dl::SkyBasisMode::Automatic;
     st.s.sky_patches = mf;
     st.s.sky_patch_depth = depth;
-    st.s.rays = rays;
+    st.s.sky_patch_rays = rays;
     settings.push_back(st);
   };
   const apps::StudySettings defaults;
   patches("patches, default (MF " + std::to_string(defaults.sky_patches) + ", depth " +
-              std::to_string(defaults.sky_patch_depth) + ", " + std::to_string(defaults.rays) + " rays)",
-          defaults.sky_patches, defaults.sky_patch_depth, defaults.rays);
-  patches("patches, MF 2", 2, defaults.sky_patch_depth, defaults.rays);
-  if (!quick) patches("patches, MF 6", 6, defaults.sky_patch_depth, defaults.rays);
-  for (int depth : {2, 3, 5}) patches("patches, depth " + std::to_string(depth), defaults.sky_patches, depth, defaults.rays);
-  for (int rays : {1024, 4096, 16384}) patches("patches, " + std::to_string(rays) + " detector rays", defaults.sky_patches, defaults.sky_patch_depth, rays);
+              std::to_string(defaults.sky_patch_depth) + ", " + std::to_string(defaults.sky_patch_rays) + " detector rays)",
+          defaults.sky_patches, defaults.sky_patch_depth, defaults.sky_patch_rays);
+  patches("patches, MF 2", 2, defaults.sky_patch_depth, defaults.sky_patch_rays);
+  if (!quick) patches("patches, MF 6", 6, defaults.sky_patch_depth, defaults.sky_patch_rays);
+  for (int depth : {2, 3, 5}) patches("patches, depth " + std::to_string(depth), defaults.sky_patches, depth, defaults.sky_patch_rays);
+  for (int rays : {256, 8192}) patches("patches, " + std::to_string(rays) + " detector rays", defaults.sky_patches, defaults.sky_patch_depth, rays);
   for (const auto& st : settings) {
     const auto r = c171::run_suite(st.s, reference);
     std::printf("| %s | %.3f | %.2f | %s | %.3f | %.1f |\n", st.name.c_str(), 100.0 * r.mean_relative_error,

@@ -87,6 +87,8 @@ TEST(SkyPatches, EveryDirectionLiesInTheRangeOfItsPatch) {
       const Vec3 d{std::sqrt(1.0 - z * z) * std::sin(a), std::sqrt(1.0 - z * z) * std::cos(a), z};
       const int k = p.index(d);
       ASSERT_GE(k, 0);
+      EXPECT_EQ(p.index_za(z, a), k);
+      EXPECT_EQ(p.index_za(z, a - 3.0 * kTwoPi), k);
       const auto& q = p.patch(k);
       EXPECT_GE(z, q.z0 - 1e-15);
       EXPECT_LE(z, q.z1 + 1e-15);

@@ -33,6 +33,7 @@ void StudySettings::validate() const {
   dl::require_in_range("--threads", threads, 0, 1024);
   dl::require_in_range("--sky-patches", sky_patches, 1, dl::SkyPatches::kMaxSubdivision);
   dl::require_in_range("--sky-patch-depth", sky_patch_depth, 1, 10);
+  dl::require_in_range("--sky-patch-rays", sky_patch_rays, 16, 1 << 20);
   dl::require_in_range("--bounce-sky-patches", bounce_sky_patches, 0, dl::SkyPatches::kMaxSubdivision);
   dl::require_in_range("--sh-error-target", sh_error_target, 0.0, 1.0);
 }
@@ -40,7 +41,7 @@ void StudySettings::validate() const {
 dl::SensorTransferSettings StudySettings::transfer_settings(bool patches) const {
   dl::SensorTransferSettings ts;
   ts.bands = bands;
-  ts.direct_rays = rays;
+  ts.direct_rays = patches ? sky_patch_rays : rays;
   ts.bounce_rays = bounce_rays;
   ts.bounces = bounces;
   ts.max_edge_m = max_edge_m;

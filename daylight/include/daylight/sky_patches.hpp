@@ -61,6 +61,9 @@ class SkyPatches {
   /// zenith to the cap; azimuths on a column boundary go to the clockwise neighbour.
   /// A fine patch's centre lies in exactly one group: grouped.index(fine.centre(k)) maps fine to group.
   int index(const Vec3& unit_dir) const;
+  /// The same from z = sin(altitude) ∈ [0, 1] and azimuth [rad] (any real; clockwise from north), without
+  /// trigonometry (row by binary search of the rows' z bounds); −1 for z outside [0, 1].
+  int index_za(double z, double azimuth_rad) const;
 
   /// U_p(n) = (1/π) ∫_p max(n·ω, 0) dω for every patch, into out (size count()): exact in azimuth (closed
   /// form of ∫ max(q + s cos u, 0) du), Gauss–Legendre in z = sin(altitude) on pieces split where n's
@@ -76,6 +79,7 @@ class SkyPatches {
   std::vector<int> m_row_offset;    // first patch of each row, plus the total
   std::vector<double> m_row_width;  // azimuth width of a row's patches [rad]
   std::vector<double> m_row_start;  // azimuth where column 0 of a row starts [rad] (negative: it straddles north)
+  std::vector<double> m_row_z0;     // z = sin of each row's lower altitude (the cap last)
 };
 
 /// Patch-mean luminance of a sky, L̄_p = (1/Ω_p) ∫_p L dω [cd/m²] (the sky without its sun disc: the sun

@@ -73,6 +73,13 @@ std::vector<std::uint32_t> morton_order(const std::vector<Vec3>& p) {
   return order;
 }
 
+// out[i] += w · x[i], i < n — the inner loop of every interreflection pass (rows of SH + sky-patch
+// coefficients). Compiled for AVX2 + FMA as well, chosen at run time where the processor has them; the
+// same operation in the same order, so results depend on the processor only through fused multiply-adds.
+__attribute__((target_clones("avx2,fma", "default"))) void axpy(std::size_t n, double w, const double* x, double* out) {
+  for (std::size_t i = 0; i < n; ++i) out[i] += w * x[i];
+}
+
 struct Points {
   std::vector<Vec3> origin;  // offset ray origins
   std::vector<Vec3> normal;  // unit
@@ -283,11 +290,7 @@ class Tracer {
  private:
   void accumulate(const GatherList& g, const std::vector<double>& src, double* out) const {
     const std::size_t R = row_size();
-    for (const GatherEntry& e : g) {
-      const double* row = src.data() + static_cast<std::size_t>(e.vertex) * R;
-      const double w = e.weight;
-      for (std::size_t i = 0; i < R; ++i) out[i] += w * row[i];
-    }
+    for (const GatherEntry& e : g) axpy(R, e.weight, src.data() + static_cast<std::size_t>(e.vertex) * R, out);
   }
 
   // The four quarter cells of a (z, A) rectangle, in a fixed order.
@@ -388,8 +391,7 @@ class Tracer {
 
   // The leaf cell containing (z, a) (azimuth any real), or −1 where no patch was sampled.
   std::int32_t locate(const Scratch& sc, double z, double a) const {
-    if (z < 0.0 || z > 1.0) return -1;
-    const int k = m_fine->index(cell_centre(z, z, a, a));
+    const int k = m_fine->index_za(z, a);
     if (k < 0) return -1;
     const std::int32_t root = sc.patch_first[static_cast<std::size_t>(k)];
     return root < 0 ? -1 : descend(sc, root, z, a);

@@ -42,6 +42,9 @@ struct StudySettings {
   dl::SkyBasisMode sky_basis = dl::SkyBasisMode::Automatic;
   int sky_patches = 4;         ///< Reinhart MF of the direct light's sky patches, [1, 32]
   int sky_patch_depth = 4;     ///< refinement levels of the direct light's sky-patch quadrature, [1, 10]
+  /// With sky patches the direct light comes from the patch quadrature and `rays` is not used: this many
+  /// rays per sensor only detect slivers of sky the cells might miss, [16, 1 048 576].
+  int sky_patch_rays = 2048;
   int bounce_sky_patches = 1;  ///< Reinhart MF of the interreflected light's sky patches, [0, 32]; 0 = SH
   double sh_error_target = 1e-4;  ///< [0, 1], fraction of D_v
   dl::SkyBasisSettings basis_settings() const;
