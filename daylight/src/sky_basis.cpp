@@ -68,7 +68,9 @@ SkyCoefficients SkyBasisProjector::project(const Sky& sky) const {
   m_sh.project(sky, r.sh_cd_m2);
   r.ground_luminance_cd_m2 = sky.ground_luminance_cd_m2();
   r.diffuse_horizontal_lx = sky.horizontal_sky_illuminance_lx();
-  r.sh_error_bound_lx = m_direct.sh_error_bound_lx(sky, r.sh_cd_m2);
+  std::vector<double> nodes(m_direct.node_count());
+  m_direct.node_luminance(sky, nodes);  // one evaluation for the SH bound and the patch means
+  r.sh_error_bound_lx = m_direct.sh_error_bound_from_nodes(nodes, r.sh_cd_m2);
   const bool sh_ok = r.sh_error_bound_lx <= m_settings.sh_error_target * r.diffuse_horizontal_lx;
   r.basis = m_settings.mode == SkyBasisMode::Patches ||
                     (m_settings.mode == SkyBasisMode::Automatic && !sh_ok)
@@ -76,7 +78,7 @@ SkyCoefficients SkyBasisProjector::project(const Sky& sky) const {
                 : SkyBasis::SphericalHarmonics;
   if (r.basis == SkyBasis::Patches) {
     r.direct_patches_cd_m2.resize(static_cast<std::size_t>(m_direct.patches().count()));
-    r.patch_error_bound_lx = m_direct.project(sky, r.direct_patches_cd_m2).patch_error_bound_lx;
+    r.patch_error_bound_lx = m_direct.project_from_nodes(sky, nodes, r.direct_patches_cd_m2).patch_error_bound_lx;
     if (m_interreflected) {
       auto& g = r.interreflected_patches_cd_m2;
       g.assign(static_cast<std::size_t>(m_interreflected->count()), 0.0);

@@ -212,6 +212,34 @@ double RelativeSkyModel::gradation_indicatrix(const Vec3& u, double cos_Z) const
   return f * phi * m_norm;
 }
 
+double RelativeSkyModel::indicatrix(double cos_chi) const {
+  switch (m_kind) {
+    case SkyModelKind::CieOvercast:
+    case SkyModelKind::Uniform:
+      return 1.0;
+    default: break;
+  }
+  double f = m_f0;
+  if (m_c != 0.0) {
+    const double c = std::clamp(cos_chi, -1.0, 1.0);
+    const double chi = c > 0.9999 ? std::atan2(std::sqrt((1.0 - c) * (1.0 + c)), c) : std::acos(c);
+    f += m_c * std::exp(m_d * chi);
+  }
+  f += m_e * cos_chi * cos_chi;
+  if (m_clamp_factors) f = std::max(f, 0.0);
+  return f * m_norm;
+}
+
+double RelativeSkyModel::gradation(double cos_Z) const {
+  switch (m_kind) {
+    case SkyModelKind::CieOvercast: return (1.0 + 2.0 * cos_Z) / 3.0;
+    case SkyModelKind::Uniform: return 1.0;
+    default: break;
+  }
+  const double phi = (m_a != 0.0 && cos_Z > 0.0) ? 1.0 + m_a * std::exp(m_b / cos_Z) : 1.0;
+  return m_clamp_factors ? std::max(phi, 0.0) : phi;
+}
+
 double RelativeSkyModel::intermediate(const Vec3& u, double sky_altitude_rad) const {
   const double chi = angle_between_rad(u, m_sun);
   return matsuura_z1(sky_altitude_rad, m_z1_sun) * matsuura_z2(chi, sky_altitude_rad, m_z2_sun) * m_norm;

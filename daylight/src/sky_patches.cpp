@@ -215,15 +215,29 @@ SkyPatchProjector::SkyPatchProjector(const SkyPatches& patches, double node_spac
   require_in_range("patch refinement radius [row heights]", refine_radius, 0.0, 100.0);
   require_in_range("refined patch quadrature nodes", refined_nodes, 1, 64);
   unit_gauss_legendre(refined_nodes, m_gl_x, m_gl_w);
+  m_rules.resize(65);
+  for (int n = 1; n <= 64; ++n) unit_gauss_legendre(n, m_rules[static_cast<std::size_t>(n)].first, m_rules[static_cast<std::size_t>(n)].second);
   const int cap = m_patches.count() - 1;
+  // Distinct node altitudes (every patch of a row has the same altitude nodes), for node_luminance.
+  std::vector<std::pair<double, std::uint32_t>> z_index;  // exact z → slot, small: searched linearly from the back
+  auto add_node_z = [&](double z) {
+    for (auto it = z_index.rbegin(); it != z_index.rend() && it - z_index.rbegin() < 128; ++it)
+      if (it->first == z) {
+        m_node_zi.push_back(it->second);
+        return;
+      }
+    z_index.emplace_back(z, static_cast<std::uint32_t>(m_node_z.size()));
+    m_node_zi.push_back(static_cast<std::uint32_t>(m_node_z.size()));
+    m_node_z.push_back(z);
+  };
   const double alpha = m_patches.row_height_rad();
   auto nodes_for = [&](double extent_rad) {
     return std::clamp(static_cast<int>(std::ceil(extent_rad / node_spacing_rad - 1e-9)), 2, 64);
   };
   // Altitude nodes per row: from the spacing, and near the horizon as many as the steepest gradation
   // φ = 1 + a·exp(b / sin h) of the models needs (b ∈ [−1, −0.1], |a| ≤ 4; exp(b/sin h) is flat but not
-  // analytic at h = 0): the fewest with |error of the row mean of exp(b / sin h)| ≤ 2.5e-8 against a
-  // 64-point rule, so the gradation's patch means are within 1e-7 absolute.
+  // analytic at h = 0): the fewest with |error of the row mean of exp(b / sin h)| ≤ 1e-6 against a
+  // 64-point rule, so the gradation's patch means are within 4e-6 absolute (|a| ≤ 4).
   std::vector<double> gx, gw, rx, rw;
   unit_gauss_legendre(64, rx, rw);
   std::vector<int> row_nh(static_cast<std::size_t>(m_patches.rows()));
@@ -243,7 +257,7 @@ SkyPatchProjector::SkyPatchProjector(const SkyPatches& patches, double node_spac
           }
           return num / den;
         };
-        ok = ok && std::abs(mean(gx, gw) - mean(rx, rw)) <= 2.5e-8;
+        ok = ok && std::abs(mean(gx, gw) - mean(rx, rw)) <= 1e-6;
       }
       if (ok) break;
     }
@@ -255,7 +269,7 @@ SkyPatchProjector::SkyPatchProjector(const SkyPatches& patches, double node_spac
     if (k == cap) {
       // The cap in (u, A), z = 1 − u²: dω = 2u du dA and √(1 − z²) = u √(2 − u²) are smooth at the pole.
       const double u1 = std::sqrt(1.0 - p.z0);
-      const int nu = nodes_for(0.5 * alpha), na = nodes_for(kTwoPi * std::sin(0.5 * alpha)) + 2;
+      const int nu = nodes_for(0.5 * alpha), na = std::min(64, nodes_for(kTwoPi * std::sin(0.5 * alpha)) + 2);
       unit_gauss_legendre(nu, gx, gw);
       m_base_nodes.emplace_back(nu, na);
       for (int i = 0; i < nu; ++i)
@@ -263,6 +277,7 @@ SkyPatchProjector::SkyPatchProjector(const SkyPatches& patches, double node_spac
           const double u = u1 * gx[static_cast<std::size_t>(i)];
           const double a = kTwoPi * (j + 0.5) / na;
           m_dir.push_back(direction_za(1.0 - u * u, a));
+          add_node_z(1.0 - u * u);
           m_weight.push_back(u1 * gw[static_cast<std::size_t>(i)] * 2.0 * u * kTwoPi / na);
         }
     } else {
@@ -279,11 +294,23 @@ SkyPatchProjector::SkyPatchProjector(const SkyPatches& patches, double node_spac
           const double h = h0 + (h1 - h0) * gx[static_cast<std::size_t>(i)];
           const double a = p.a0 + (p.a1 - p.a0) * ax[static_cast<std::size_t>(j)];
           m_dir.push_back(direction_from_horizontal(h, a));
+          add_node_z(m_dir.back().z);
           m_weight.push_back((h1 - h0) * gw[static_cast<std::size_t>(i)] * std::cos(h) * (p.a1 - p.a0) *
                              aw[static_cast<std::size_t>(j)]);
         }
     }
     m_offset.push_back(m_dir.size());
+  }
+  // A patch is refined when the (anti)sun lies within refine_radius row heights of its nearest point: the
+  // centre distance minus the patch's half diagonal (an over-estimate of the distance, so conservative).
+  const double reach = m_refine_radius * m_patches.row_height_rad();
+  for (int k = 0; k < m_patches.count(); ++k) {
+    const auto& p = m_patches.patch(k);
+    const double half_diag = k == cap ? std::acos(p.z0)
+                                      : 0.5 * std::hypot(std::asin(p.z1) - std::asin(p.z0),
+                                                         (p.a1 - p.a0) * std::sqrt(1.0 - p.z0 * p.z0));
+    m_centre.push_back(m_patches.centre(k));
+    m_cos_reach.push_back(half_diag + reach >= kPi ? -2.0 : std::cos(half_diag + reach));
   }
 }
 
@@ -312,9 +339,12 @@ void SkyPatchProjector::refined_patch(const Sky& sky, int k, const Vec3& sun, do
   // Pieces graded towards the sun take the full refined rule; the others (the sun is beside the patch,
   // not on its edge) a rule of half as many nodes per axis.
   // (at least the patch's base rule along that axis: the horizon rows need many altitude nodes).
-  std::vector<double> hx1, hw1, hx2, hw2;
-  unit_gauss_legendre(std::max(std::max(4, m_refined_nodes / 2), m_base_nodes[static_cast<std::size_t>(k)].first), hx1, hw1);
-  unit_gauss_legendre(std::max(std::max(4, m_refined_nodes / 2), m_base_nodes[static_cast<std::size_t>(k)].second), hx2, hw2);
+  const auto& r1 = m_rules[static_cast<std::size_t>(std::max(std::max(4, m_refined_nodes / 2), m_base_nodes[static_cast<std::size_t>(k)].first))];
+  const auto& r2 = m_rules[static_cast<std::size_t>(std::max(std::max(4, m_refined_nodes / 2), m_base_nodes[static_cast<std::size_t>(k)].second))];
+  const auto& hx1 = r1.first;
+  const auto& hw1 = r1.second;
+  const auto& hx2 = r2.first;
+  const auto& hw2 = r2.second;
   auto nodes = [&](const Piece& pc, int axis, std::vector<double>& x, std::vector<double>& w) {
     if (pc.graded >= 0) piece_nodes(pc, m_gl_x, m_gl_w, x, w);
     else if (axis == 1) piece_nodes(pc, hx1, hw1, x, w);
@@ -340,7 +370,15 @@ void SkyPatchProjector::refined_patch(const Sky& sky, int k, const Vec3& sun, do
     }
   }
   values.resize(dirs.size());
-  sky.extended_sky_luminance_cd_m2(dirs, values);
+  const RelativeSkyModel& model = sky.relative_model();
+  if (model.separable()) {
+    const double Lz = sky.zenith_luminance_cd_m2();
+    const Vec3 s_dir = model.model_sun_direction();
+    for (std::size_t i = 0; i < dirs.size(); ++i)
+      values[i] = Lz * model.indicatrix(glm::dot(dirs[i], s_dir)) * model.gradation(dirs[i].z);
+  } else {
+    sky.extended_sky_luminance_cd_m2(dirs, values);
+  }
   CompensatedSum sum, omega;
   for (std::size_t i = 0; i < dirs.size(); ++i) {
     sum += weights[i] * values[i];
@@ -353,31 +391,48 @@ void SkyPatchProjector::refined_patch(const Sky& sky, int k, const Vec3& sun, do
   for (std::size_t i = 0; i < dirs.size(); ++i) abs_dev += weights[i] * std::abs(values[i] - mean);
 }
 
+void SkyPatchProjector::node_luminance(const Sky& sky, std::span<double> values) const {
+  if (values.size() < m_dir.size()) throw InvalidArgument("SkyPatchProjector: node span too small");
+  const RelativeSkyModel& model = sky.relative_model();
+  if (!model.separable()) {
+    sky.extended_sky_luminance_cd_m2(m_dir, values);
+    return;
+  }
+  // L = Lz · F(cos χ) · Φ(z): Φ once per distinct node altitude, F per node.
+  const double Lz = sky.zenith_luminance_cd_m2();
+  std::vector<double> phi(m_node_z.size());
+  for (std::size_t i = 0; i < m_node_z.size(); ++i) phi[i] = Lz * model.gradation(m_node_z[i]);
+  const Vec3 s = model.model_sun_direction();
+  for (std::size_t i = 0; i < m_dir.size(); ++i)
+    values[i] = phi[m_node_zi[i]] * model.indicatrix(glm::dot(m_dir[i], s));
+}
+
 SkyPatchProjector::Result SkyPatchProjector::project(const Sky& sky, std::span<double> out) const {
+  std::vector<double> values(m_dir.size());
+  node_luminance(sky, values);
+  return project_from_nodes(sky, values, out);
+}
+
+SkyPatchProjector::Result SkyPatchProjector::project_from_nodes(const Sky& sky, std::span<const double> values,
+                                                                std::span<double> out) const {
   const int count = m_patches.count();
   if (out.size() < static_cast<std::size_t>(count)) throw InvalidArgument("SkyPatchProjector: output span too small");
-  std::vector<double> values(m_dir.size());
-  sky.extended_sky_luminance_cd_m2(m_dir, values);
   const Vec3 sun = sky.relative_model().model_sun_direction(), antisun = -sun;
   // A patch is refined when the sun lies within refine_radius row heights of its nearest point: the
   // centre distance minus the patch's half diagonal (an over-estimate of the distance, so conservative).
-  const double reach = m_refine_radius * m_patches.row_height_rad();
   Result r;
   double abs_dev_total = 0.0;
   for (int k = 0; k < count; ++k) {
     const auto& p = m_patches.patch(k);
     const std::size_t b = m_offset[static_cast<std::size_t>(k)], e = m_offset[static_cast<std::size_t>(k) + 1];
-    const double half_diag = k == count - 1
-                                 ? std::acos(p.z0)
-                                 : 0.5 * std::hypot(std::asin(p.z1) - std::asin(p.z0),
-                                                    (p.a1 - p.a0) * std::sqrt(1.0 - p.z0 * p.z0));
     // The indicatrices are functions of χ, so they have a cone at the antisolar point too (exp(dχ) has
     // slope d·exp(dπ) ≠ 0 at χ = π; the intermediate sky's is large): refine around both.
-    const Vec3 centre = m_patches.centre(k);
     const Vec3* singular = nullptr;
     if (m_refine_radius > 0.0) {
-      if (angle_between_rad(sun, centre) < half_diag + reach) singular = &sun;
-      else if (angle_between_rad(antisun, centre) < half_diag + reach) singular = &antisun;
+      const double c = glm::dot(sun, m_centre[static_cast<std::size_t>(k)]);
+      const double limit = m_cos_reach[static_cast<std::size_t>(k)];
+      if (c > limit) singular = &sun;
+      else if (-c > limit) singular = &antisun;
     }
     if (singular) {
       double integral = 0.0, dev = 0.0;
@@ -408,11 +463,17 @@ void SkyPatchProjector::tabulate_sh(int bands) {
 }
 
 double SkyPatchProjector::sh_error_bound_lx(const Sky& sky, std::span<const double> c) const {
+  std::vector<double> values(m_dir.size());
+  node_luminance(sky, values);
+  return sh_error_bound_from_nodes(values, c);
+}
+
+double SkyPatchProjector::sh_error_bound_from_nodes(std::span<const double> values, std::span<const double> c) const {
   const int bands = static_cast<int>(std::lround(std::sqrt(static_cast<double>(c.size()))));
   if (bands < 1 || static_cast<std::size_t>(bands * bands) != c.size())
     throw InvalidArgument("sh_error_bound_lx: the coefficient count must be a square number");
-  std::vector<double> values(m_dir.size()), y(c.size());
-  sky.extended_sky_luminance_cd_m2(m_dir, values);
+  if (values.size() < m_dir.size()) throw InvalidArgument("sh_error_bound_lx: node span too small");
+  std::vector<double> y(c.size());
   const bool tabulated = bands == m_sh_bands;
   double sum = 0.0;
   for (std::size_t i = 0; i < m_dir.size(); ++i) {

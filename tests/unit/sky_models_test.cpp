@@ -395,3 +395,23 @@ TEST(SkySeries, FromDiffuseIlluminanceKeepsDv) {
   EXPECT_NEAR(series.at({deg_to_rad(33.3), 1.0}).horizontal_sky_illuminance_lx(), 20000.0, 1e-9);
   EXPECT_THROW(SkySeries(spec, 0.0), InvalidArgument);
 }
+
+TEST(SkyModels, SeparableModelsAreIndicatrixTimesGradation) {
+  // RelativeSkyModel::separable(): L/Lz = F(u·s) Φ(u_z) above the horizon (every model but the intermediate).
+  for (const auto& m : all_models())
+    for (double alt : {0.0, 7.0, 33.0, 61.0, 90.0}) {
+      RelativeSkyModel r(m.kind, m.type, sun_deg(alt, 211.0));
+      if (m.kind == SkyModelKind::Intermediate) {
+        EXPECT_FALSE(r.separable());
+        continue;
+      }
+      ASSERT_TRUE(r.separable());
+      for (int i = 0; i <= 40; ++i)
+        for (int j = 0; j < 24; ++j) {
+          const Vec3 u = direction_from_horizontal(deg_to_rad(90.0 * i / 40.0), kTwoPi * j / 24.0);
+          const double direct = r.relative_luminance(u);
+          const double product = r.indicatrix(glm::dot(u, r.model_sun_direction())) * r.gradation(u.z);
+          EXPECT_NEAR(product, direct, kRelTol * std::max(1.0, direct)) << sky_model_name(m.kind, m.type);
+        }
+    }
+}

@@ -136,6 +136,14 @@ class RelativeSkyModel {
 
   /// L/Lz for a unit direction at or above the horizon (z ≥ 0); 0 below the horizon (no sky there).
   double relative_luminance(const Vec3& unit_dir) const;
+
+  /// Above the horizon every model but the intermediate one is a product L/Lz = F(χ) · Φ(cos Z) of an
+  /// indicatrix and a gradation (for the overcast and uniform skies F = 1): then separable() is true and
+  /// relative_luminance(u) = indicatrix(u·s) · gradation(u_z) for u_z ≥ 0 (to rounding), so an evaluator
+  /// can share Φ along rows of equal Z. χ from cos χ by acos, or atan2 of the sine where cos χ > 0.9999.
+  bool separable() const { return m_kind != SkyModelKind::Intermediate; }
+  double indicatrix(double cos_chi) const;  ///< F, including the zenith normalisation
+  double gradation(double cos_Z) const;     ///< Φ, cos Z ∈ [0, 1]
   /// L/Lz on the whole sphere: the model above the horizon, its extension (header comment) below.
   double extended_relative_luminance(const Vec3& unit_dir) const;
   /// Batch form of extended_relative_luminance: out[k] = value at dirs[k]; out.size() ≥ dirs.size().

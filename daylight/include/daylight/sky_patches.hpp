@@ -86,19 +86,21 @@ class SkyPatches {
 /// is the study's own exact term). Tensor Gauss–Legendre rules per patch in (altitude h, azimuth A), where
 /// dω = cos h dh dA (the cap in u = √(1 − sin h), smooth at the pole), at most `node_spacing_rad` apart
 /// and at least 2 per axis; the horizon rows get as many altitude nodes as the steepest gradation
-/// exp(b / sin h) needs (constructor). Near the sky function's cusp (the circumsolar peak exp(dχ) is a
+/// exp(b / sin h) needs (constructor). For the separable models the sky is evaluated as
+/// Lz·F(cos χ)·Φ(z) with Φ shared along each row (RelativeSkyModel::separable). Near the sky function's cusp (the circumsolar peak exp(dχ) is a
 /// cone at the model sun) a refined rule: patches within `refine_radius` row heights of the model sun are
 /// split at the sun's altitude and azimuth and integrated with `refined_nodes`² nodes per part, graded
 /// towards the sun (x = s²) so the cone is resolved; likewise around the antisolar point, where every
 /// indicatrix f(χ) has a cone too (its slope at χ = π is not 0). Measured (tests/unit/sky_patches_test.cpp): with
 /// the defaults every patch mean of the 21 models × suns 0…90° is within 2e-5 relative of a converged
 /// rule, and Σ_p Ω_p L̄_p within 1e-6 of the adaptive integral of the sky.
-/// Cost: one sky evaluation per node (MF 4: ~9 900 nodes; MF 1: ~9 500).
+/// Cost: one sky evaluation per node (MF 4: ~12 300 nodes incl. the horizon rows, + ~1 500 refined;
+/// ~0.3–0.4 ms per sky on this machine).
 class SkyPatchProjector {
  public:
   static constexpr double kDefaultNodeSpacing_rad = 0.028;  ///< 1.6°
   explicit SkyPatchProjector(const SkyPatches& patches, double node_spacing_rad = kDefaultNodeSpacing_rad,
-                             double refine_radius = 2.5, int refined_nodes = 10);
+                             double refine_radius = 2.5, int refined_nodes = 8);
   const SkyPatches& patches() const { return m_patches; }
 
   struct Result {
@@ -106,6 +108,13 @@ class SkyPatchProjector {
   };
   /// Mean luminance of every patch into out (size patches().count()) [cd/m²].
   Result project(const Sky& sky, std::span<double> out_cd_m2) const;
+  /// The sky's luminance at the base nodes (node_count() values) [cd/m²] — for the separable models
+  /// (RelativeSkyModel::separable) as Lz·F(cos χ)·Φ(z) with Φ shared by the nodes of equal altitude — and
+  /// the two steps that use them, so one evaluation serves both the SH bound and the patch means.
+  std::size_t node_count() const { return m_dir.size(); }
+  void node_luminance(const Sky& sky, std::span<double> values_cd_m2) const;
+  Result project_from_nodes(const Sky& sky, std::span<const double> values_cd_m2, std::span<double> out_cd_m2) const;
+  double sh_error_bound_from_nodes(std::span<const double> values_cd_m2, std::span<const double> coefficients_cd_m2) const;
 
   /// ∫_{z≥0} |L(ω) − L_SH(ω)| dω [lx]: bounds the error of an SH expansion of the sky (coefficients,
   /// bands² of them, cd/m²) on any point's direct sky illuminance, whatever its normal and visibility
@@ -124,10 +133,15 @@ class SkyPatchProjector {
   std::vector<Vec3> m_dir;       // base nodes, patch-major
   std::vector<double> m_weight;  // solid-angle weights [sr]
   std::vector<std::size_t> m_offset;  // first node of each patch, plus the total
+  std::vector<Vec3> m_centre;            // patch centres
+  std::vector<double> m_cos_reach;       // cos of (half diagonal + refinement reach) per patch
+  std::vector<double> m_node_z;          // distinct node z values
+  std::vector<std::uint32_t> m_node_zi;  // per node, its slot in m_node_z
   std::vector<std::pair<int, int>> m_base_nodes;  // base rule per patch: altitude (or u) × azimuth nodes
   int m_sh_bands = 0;
   std::vector<double> m_sh_table;  // base nodes × bands²
   std::vector<double> m_gl_x, m_gl_w;        // refined rule on [0, 1]
+  std::vector<std::pair<std::vector<double>, std::vector<double>>> m_rules;  // n-point rules on [0, 1], n < 65
 };
 
 }  // namespace dl
