@@ -214,7 +214,6 @@ SkyPatchProjector::SkyPatchProjector(const SkyPatches& patches, double node_spac
   require_in_range("patch quadrature node spacing", node_spacing_rad, 1e-4, 1.0, "rad");
   require_in_range("patch refinement radius [row heights]", refine_radius, 0.0, 100.0);
   require_in_range("refined patch quadrature nodes", refined_nodes, 1, 64);
-  unit_gauss_legendre(refined_nodes, m_gl_x, m_gl_w);
   m_rules.resize(65);
   for (int n = 1; n <= 64; ++n) unit_gauss_legendre(n, m_rules[static_cast<std::size_t>(n)].first, m_rules[static_cast<std::size_t>(n)].second);
   const int cap = m_patches.count() - 1;
@@ -336,19 +335,19 @@ void SkyPatchProjector::refined_patch(const Sky& sky, int k, const Vec3& sun, do
     while (as < p.a0) as += kTwoPi;
     ax2 = split_axis(p.a0, p.a1, as);
   }
-  // Pieces graded towards the sun take the full refined rule; the others (the sun is beside the patch,
-  // not on its edge) a rule of half as many nodes per axis.
-  // (at least the patch's base rule along that axis: the horizon rows need many altitude nodes).
-  const auto& r1 = m_rules[static_cast<std::size_t>(std::max(std::max(4, m_refined_nodes / 2), m_base_nodes[static_cast<std::size_t>(k)].first))];
-  const auto& r2 = m_rules[static_cast<std::size_t>(std::max(std::max(4, m_refined_nodes / 2), m_base_nodes[static_cast<std::size_t>(k)].second))];
-  const auto& hx1 = r1.first;
-  const auto& hw1 = r1.second;
-  const auto& hx2 = r2.first;
-  const auto& hw2 = r2.second;
+  // Graded pieces (the sun on their edge) take the refined rule, the others half as many nodes per axis —
+  // each at least the patch's base rule along that axis (the horizon rows need many altitude nodes).
+  const auto& base = m_base_nodes[static_cast<std::size_t>(k)];
+  const auto rule = [&](int n) -> const std::pair<std::vector<double>, std::vector<double>>& {
+    return m_rules[static_cast<std::size_t>(std::clamp(n, 1, 64))];
+  };
+  const auto& g1 = rule(std::max(m_refined_nodes, base.first));
+  const auto& g2 = rule(std::max(m_refined_nodes, base.second));
+  const auto& u1 = rule(std::max(std::max(4, m_refined_nodes / 2), base.first));
+  const auto& u2 = rule(std::max(std::max(4, m_refined_nodes / 2), base.second));
   auto nodes = [&](const Piece& pc, int axis, std::vector<double>& x, std::vector<double>& w) {
-    if (pc.graded >= 0) piece_nodes(pc, m_gl_x, m_gl_w, x, w);
-    else if (axis == 1) piece_nodes(pc, hx1, hw1, x, w);
-    else piece_nodes(pc, hx2, hw2, x, w);
+    const auto& r = pc.graded >= 0 ? (axis == 1 ? g1 : g2) : (axis == 1 ? u1 : u2);
+    piece_nodes(pc, r.first, r.second, x, w);
   };
   std::vector<double> x1, w1, x2, w2;
   std::vector<Vec3> dirs;

@@ -140,7 +140,6 @@ class SkyPatchProjector {
   std::vector<std::pair<int, int>> m_base_nodes;  // base rule per patch: altitude (or u) × azimuth nodes
   int m_sh_bands = 0;
   std::vector<double> m_sh_table;  // base nodes × bands²
-  std::vector<double> m_gl_x, m_gl_w;        // refined rule on [0, 1]
   std::vector<std::pair<std::vector<double>, std::vector<double>>> m_rules;  // n-point rules on [0, 1], n < 65
 };
 
