@@ -2,7 +2,7 @@
 daylight_add_library(apps_common apps::common "${CMAKE_CURRENT_SOURCE_DIR}/common/src" "${CMAKE_CURRENT_SOURCE_DIR}/common/include")
 daylight_link(apps_common
   PUBLIC daylight::core daylight::transfer render::tone CLI11::CLI11 nlohmann_json::nlohmann_json
-  PRIVATE OpenEXR::OpenEXR Imath::Imath tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF Stb::Stb)
+  PRIVATE OpenEXR::OpenEXR Imath::Imath TinyGLTF::TinyGLTF Stb::Stb)
 
 # The `daylight` program: one subcommand per apps/daylight/cmd_*.cpp (each registers itself).
 # Subcommands that need OpenGL live in cmd_gl_*.cpp and are built only with DAYLIGHT_BUILD_GL.

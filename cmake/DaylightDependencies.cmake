@@ -22,7 +22,6 @@ endif()
 
 find_package(Imath 3 CONFIG REQUIRED)
 find_package(OpenEXR 3 CONFIG REQUIRED)
-find_package(tinyobjloader CONFIG REQUIRED)   # no version: "2rc10" fails a version check
 find_package(TinyGLTF CONFIG QUIET)
 if(NOT TARGET TinyGLTF::TinyGLTF)
   find_path(TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)

@@ -126,6 +126,7 @@ int run(Options& o) {
 
   apps::glprt::PrtScene scene;
   apps::ProgressBar bar("daylight animate: transfer", o.quiet);
+  o.scene.quiet = o.quiet;
   scene.prepare(o.scene, [&](double f) { return bar.update(f); });
   bar.finish();
   render::gl::Renderer renderer(context, o.width, o.height);

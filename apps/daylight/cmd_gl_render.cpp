@@ -77,6 +77,7 @@ int run(Options& o) {
 
   apps::glprt::PrtScene scene;
   if (!o.quiet) std::cerr << "daylight render: precomputing transfer of " << o.scene.scene << " ...\n";
+  o.scene.quiet = o.quiet;
   scene.prepare(o.scene);
   scene.update_sun(sky, shadow == render::gl::SunShadow::PerVertex, scene.has_bounce());
   if (!o.quiet) std::cerr << "daylight render: " << scene.summary << " (" << scene.precompute_wall_s << " s)\n";

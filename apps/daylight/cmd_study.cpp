@@ -18,6 +18,7 @@
 #include "apps/image_io.hpp"
 #include "apps/plan.hpp"
 #include "apps/progress.hpp"
+#include "apps/materials.hpp"
 #include "apps/sensor_options.hpp"
 #include "apps/sky_options.hpp"
 #include "apps/study.hpp"
@@ -37,7 +38,6 @@ using nlohmann::ordered_json;
 
 struct Options {
   bool example = false;
-  std::string scene;
   apps::SceneFrameOptions frame;
   apps::SensorOptions sensors;
   std::vector<std::string> times;
@@ -78,7 +78,7 @@ ordered_json stats_json(const dl::DistributionStats& s, const char* unit) {
 
 void apply_example_defaults(Options& o) {
   const fs::path dir = DAYLIGHT_EXAMPLE_DIR;
-  if (o.scene.empty()) o.scene = (dir / "sidelit_room.obj").string();
+  if (o.frame.scene.empty()) o.frame.scene = (dir / "sidelit_room.obj").string();
   if (o.sensors.sources() == 0) o.sensors.csv = (dir / "sidelit_room_sensors.csv").string();
   if (o.sun.latitude.empty() && o.sun.longitude.empty()) {
     o.sun.latitude = "51.4779";  // Royal Observatory Greenwich
@@ -96,7 +96,7 @@ int run(Options o) {
   const auto wall0 = std::chrono::steady_clock::now();
   if (o.example) apply_example_defaults(o);
   // ---- Validate everything before any work -----------------------------------------------------------
-  if (o.scene.empty()) throw dl::InvalidArgument("--scene FILE is required (or --example)");
+  if (o.frame.scene.empty()) throw dl::InvalidArgument("the scene file is required: SCENE or --scene FILE (or --example)");
   if (o.out.empty()) throw dl::InvalidArgument("--out DIR is required");
   o.frame.validate();
   o.sensors.validate(o.frame, /*required=*/true);
@@ -130,12 +130,9 @@ int run(Options o) {
   // ---- Inputs -------------------------------------------------------------------------------------------
   apps::StudyInput in;
   apps::SceneLoadReport load_report;
-  in.mesh = apps::load_scene(o.scene, up, north_rad, {}, &load_report);
-  if (!o.quiet) {
-    for (const auto& w : load_report.warnings) std::cerr << "daylight study: warning: " << w << "\n";
-    if (load_report.degenerate_triangles_skipped)
-      std::cerr << "daylight study: skipped " << load_report.degenerate_triangles_skipped << " degenerate triangles\n";
-  }
+  in.mesh = o.frame.load(o.quiet, &load_report);
+  ordered_json scene_json = o.frame.summary_json(in.mesh);
+  const ordered_json materials_json = apps::materials_listing(in.mesh.materials, in.mesh.material_use());
   in.sensors = o.sensors.resolve(in.mesh, o.frame);
   in.sun = o.sun;
   in.sky = sky;
@@ -154,8 +151,10 @@ int run(Options o) {
   const std::size_t n = r.sensors.size();
   ordered_json summary;
   summary["program"] = {{"name", "daylight study"}, {"version", dl::version()}, {"command_line", apps::command_line()}};
-  summary["scene"] = {{"file", o.scene}, {"up", o.frame.up}, {"north_deg", o.frame.north_deg},
-                      {"triangles", r.scene_triangles}, {"bounce_mesh_triangles", r.bounce_triangles}};
+  scene_json["triangles"] = r.scene_triangles;
+  scene_json["bounce_mesh_triangles"] = r.bounce_triangles;
+  summary["scene"] = scene_json;
+  summary["materials"] = materials_json;
   summary["sensors"] = {{"count", n}, {"source", o.sensors.description()}};
   const auto loc = o.sun.location();
   summary["location"] = {{"latitude_deg", loc.latitude_deg}, {"longitude_deg", loc.longitude_deg}, {"elevation_m", loc.elevation_m}};
@@ -365,7 +364,6 @@ apps::CommandRun setup_study(CLI::App& app) {
   auto o = std::make_shared<Options>();
   app.add_flag("--example", o->example,
                "Run the bundled example: the side-lit room (references/scenes), Greenwich, 2026-03-20 08:00–16:00 UTC hourly, CIE overcast sky; outputs in out/example");
-  app.add_option("--scene", o->scene, "Scene file: .obj (+ .mtl) or .gltf/.glb, metres");
   o->frame.add_to(app);
   o->sensors.add_to(app);
   app.add_option("--time", o->times, "Time(s), ISO 8601 with offset; comma-separated list allowed")->delimiter(',');

@@ -31,7 +31,6 @@ namespace {
 namespace fs = std::filesystem;
 
 struct Options {
-  std::string scene;
   apps::SceneFrameOptions frame;
   apps::SensorOptions sensors;
   int bands = 3;
@@ -125,7 +124,7 @@ void write_csv(std::ostream& out, const Options& o, const std::vector<apps::Sens
 
 int run(Options o) {
   // ---- Validate ----------------------------------------------------------------------------------------
-  if (o.scene.empty()) throw dl::InvalidArgument("the scene FILE is required (or `daylight transfer merge`)");
+  if (o.frame.scene.empty()) throw dl::InvalidArgument("the scene file is required: SCENE or --scene FILE (or `daylight transfer merge`)");
   dl::require_in_range("--bands", o.bands, 1, 16);
   dl::require_in_range("--rays", o.rays, 1, 1 << 20);
   dl::require_in_range("--bounce-rays", o.bounce_rays, 1, 1 << 20);
@@ -163,8 +162,7 @@ int run(Options o) {
 
   // ---- Inputs ------------------------------------------------------------------------------------------
   apps::SceneLoadReport report;
-  const apps::Mesh mesh = apps::load_scene(o.scene, up, north_rad, {}, &report);
-  for (const auto& w : report.warnings) note(o, "warning: " + w);
+  const apps::Mesh mesh = o.frame.load(o.quiet, &report);
   const std::vector<apps::Sensor> sensors = o.sensors.resolve(mesh, o.frame);
   const std::size_t begin = sensors.size() * shard_index / shard_count;
   const std::size_t end = sensors.size() * (shard_index + 1) / shard_count;
@@ -172,8 +170,10 @@ int run(Options o) {
   for (std::size_t i = begin; i < end; ++i) points.push_back({sensors[i].position, sensors[i].normal});
   const dl::SceneGeometry geometry = mesh.geometry();
   std::ostringstream header;
-  header << "# daylight " << DAYLIGHT_VERSION << " transfer " << o.scene << " (" << mesh.triangles.size() << " triangles, "
+  header << "# daylight " << DAYLIGHT_VERSION << " transfer " << o.frame.scene << " (" << mesh.triangles.size() << " triangles, "
          << sensors.size() << " sensors)\n";
+  header << "# scene frame: up " << o.frame.up_name() << ", north " << o.frame.north_deg << " deg, units " << o.frame.units
+         << "; bounding box " << apps::describe_bounds(mesh.bounds()) << "\n";
   if (sky) {
     const auto a = sky->sun();
     header.precision(6);
@@ -262,7 +262,7 @@ int run(Options o) {
     file.shard_count = shard_count;
     file.point_offset = begin;
     file.total_points = sensors.size();
-    file.metadata = "daylight " + std::string(DAYLIGHT_VERSION) + " transfer " + o.scene + "; " + settings_text(o) + "; " + summary;
+    file.metadata = "daylight " + std::string(DAYLIGHT_VERSION) + " transfer " + o.frame.scene + "; " + settings_text(o) + "; " + summary;
     file.fields.emplace_back("sensors", std::move(total));
     file.fields.emplace_back("sensors_direct", std::move(direct.sensors));
     if (o.vertices) file.fields.emplace_back("vertices", std::move(vertices));
@@ -307,7 +307,6 @@ int run(Options o) {
 
 apps::CommandRun setup_transfer(CLI::App& app) {
   auto o = std::make_shared<Options>();
-  app.add_option("scene", o->scene, "Scene file: .obj (+ .mtl) or .gltf/.glb, metres");
   o->frame.add_to(app);
   o->sensors.add_to(app);
   app.add_option("--bands", o->bands, "SH bands n of the transfer (n² coefficients) [1, 16]")->capture_default_str();

@@ -1,6 +1,7 @@
 #pragma once
 // Shared by `daylight render` and `daylight view` (cmd_gl_render.cpp, cmd_gl_view.cpp): a scene file →
-// the renderer's per-vertex arrays. Steps: load (apps::load_scene, --up/--north) → optional refinement of
+// the renderer's per-vertex arrays. Steps: load (apps::SceneFrameOptions: SCENE, --up, --north, --units,
+// --materials, as every program) → optional refinement of
 // large triangles (per-vertex transfer needs vertex density) → vertices split where reflectance differs
 // (one ρ per vertex) → vertex transfer with Embree (dl::compute_transfer, vertex output, k bounces) →
 // float arrays. Per sun direction: per-vertex sun visibility (one ray or several over the disc) and the
@@ -19,6 +20,7 @@
 #include <CLI/CLI.hpp>
 
 #include "apps/scene_io.hpp"
+#include "apps/sensor_options.hpp"
 #include "daylight/error.hpp"
 #include "daylight/sky.hpp"
 #include "daylight/transfer/transfer.hpp"
@@ -26,10 +28,9 @@
 
 namespace apps::glprt {
 
-struct PrtSceneOptions {
-  std::string scene;
-  std::string up = "y";           ///< "y" or "z"
-  double north_deg = 0.0;         ///< [−360, 360]
+/// The shared scene options (SCENE, --up, --north, --units, --materials) plus the PRT precomputation's.
+struct PrtSceneOptions : apps::SceneFrameOptions {
+  bool quiet = false;             ///< no scene summary or warnings on stderr
   int bands = 4;                  ///< [1, 8]
   int rays = 128;                 ///< transfer rays per vertex, [16, 65536]
   int bounces = 1;                ///< [0, 8]
@@ -39,10 +40,7 @@ struct PrtSceneOptions {
   int threads = 0;
 
   void add_to(CLI::App& app) {
-    app.add_option("scene", scene, "Scene file (.obj with .mtl, .gltf, .glb)")->required();
-    app.add_option("--up", up, "Scene up axis: y (OBJ/glTF convention) or z")->capture_default_str();
-    app.add_option("--north", north_deg, "Project north, clockwise from true north [deg], [-360, 360]")
-        ->capture_default_str();
+    apps::SceneFrameOptions::add_to(app);
     app.add_option("--bands", bands, "SH bands of sky and transfer (bands² coefficients), [1, 8]")->capture_default_str();
     app.add_option("--rays", rays, "Transfer rays per vertex, [16, 65536]")->capture_default_str();
     app.add_option("--bounces", bounces, "Interreflection bounces in the transfer, [0, 8]")->capture_default_str();
@@ -60,8 +58,7 @@ struct PrtSceneOptions {
   }
 
   void validate() const {
-    if (up != "y" && up != "z") throw dl::InvalidArgument("--up = '" + up + "' is not one of y, z");
-    dl::require_in_range("--north", north_deg, -360.0, 360.0, "deg");
+    apps::SceneFrameOptions::validate();
     dl::require_in_range("--bands", bands, 1, 8);
     dl::require_in_range("--rays", rays, 16, 65536);
     dl::require_in_range("--bounces", bounces, 0, 8);
@@ -105,9 +102,7 @@ class PrtScene {
     m_options = o;
     const auto t0 = std::chrono::steady_clock::now();
     apps::SceneLoadReport report;
-    const apps::Mesh mesh = apps::load_scene(o.scene, o.up == "z" ? dl::UpAxis::PosZ : dl::UpAxis::PosY,
-                                             dl::deg_to_rad(o.north_deg), {}, &report);
-    if (mesh.triangles.empty()) throw dl::InvalidArgument("scene '" + o.scene + "' has no triangles");
+    const apps::Mesh mesh = o.load(o.quiet, &report);
     dl::SceneGeometry g = mesh.geometry();
     if (o.max_edge_m > 0.0) g = conforming_refine(g, o.max_edge_m);
     g = split_by_reflectance(g);

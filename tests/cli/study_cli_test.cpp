@@ -76,7 +76,7 @@ TEST(StudyCli, ReadmeMainJobRunsTheBundledExample) {
 TEST(StudyCli, UnobstructedSensorsGetDaylightFactor100AndTheSkyIlluminance) {
   const auto dir = cli_test::scratch("study_open");
   const auto obj = open_scene(dir);
-  const auto r = run_daylight("study --quiet --scene '" + obj.string() + "' --grid-rect 0,0,2,2 --grid-height 0 "
+  const auto r = run_daylight("study --quiet '" + obj.string() + "' --grid-rect 0,0,2,2 --grid-height 0 "
                               "--grid-spacing 1 --lat 48.1 --lon 11.6 --time 2026-06-21T12:00:00+02:00 "
                               "--sky cie-overcast --zenith-luminance 10000 --out '" + dir.string() + "'");
   ASSERT_EQ(r.status, 0) << r.err;
@@ -97,7 +97,7 @@ TEST(StudyCli, UnobstructedSensorsGetDaylightFactor100AndTheSkyIlluminance) {
 TEST(StudyCli, SunnySkyGivesSunExposureAndNoDaylightFactor) {
   const auto dir = cli_test::scratch("study_sun");
   const auto obj = open_scene(dir);
-  const auto r = run_daylight("study --quiet --scene '" + obj.string() + "' --grid-rect 0,0,1,1 --grid-height 0 "
+  const auto r = run_daylight("study --quiet '" + obj.string() + "' --grid-rect 0,0,1,1 --grid-height 0 "
                               "--grid-spacing 1 --lat 48.1 --lon 11.6 --from 2026-06-21T10:00:00+02:00 "
                               "--to 2026-06-21T14:00:00+02:00 --step 1h --sky cie:12 --out '" + dir.string() + "'");
   ASSERT_EQ(r.status, 0) << r.err;
@@ -112,7 +112,7 @@ TEST(StudyCli, SunnySkyGivesSunExposureAndNoDaylightFactor) {
 
 TEST(StudyCli, BadInputFailsWithOneLineAndWritesNothing) {
   const auto dir = cli_test::scratch("study_bad");
-  const std::string base = "study --quiet --scene '" + kScenes + "/sidelit_room.obj' --sensors '" + kScenes +
+  const std::string base = "study --quiet '" + kScenes + "/sidelit_room.obj' --sensors '" + kScenes +
                            "/sidelit_room_sensors.csv' --out '" + (dir / "out").string() + "' ";
   struct Case { std::string args, needle; } cases[] = {
       {"--lat 91 --lon 0 --time 2026-03-20T12:00:00Z", "91"},

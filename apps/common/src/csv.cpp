@@ -59,7 +59,7 @@ bool read_record(std::istream& in, std::vector<std::string>& fields, std::size_t
     }
   }
   if (in_quotes)
-    throw InvalidArgument(std::string(source) + ":" + std::to_string(line) + ": unterminated quoted field");
+    throw InvalidArgument(std::string(source) + ":" + std::to_string(line + 1) + ": unterminated quoted field");
   if (!any) return false;
   fields.push_back(std::move(field));
   return true;
@@ -79,7 +79,9 @@ CsvTable parse_csv(std::istream& in, std::string_view source) {
   CsvTable t;
   std::vector<std::string> fields;
   std::size_t line = 0;
-  while (read_record(in, fields, line, source)) {
+  for (;;) {
+    const std::size_t first_line = line + 1;
+    if (!read_record(in, fields, line, source)) break;
     if (blank(fields)) continue;
     for (auto& f : fields) f = trim(std::move(f));
     if (t.header.empty()) {
@@ -88,10 +90,11 @@ CsvTable parse_csv(std::istream& in, std::string_view source) {
       continue;
     }
     if (fields.size() != t.header.size())
-      throw InvalidArgument(std::string(source) + ":" + std::to_string(line) + ": " +
+      throw InvalidArgument(std::string(source) + ":" + std::to_string(first_line) + ": " +
                             std::to_string(fields.size()) + " fields, the header has " +
                             std::to_string(t.header.size()));
     t.rows.push_back(std::move(fields));
+    t.row_lines.push_back(first_line);
   }
   if (t.header.empty()) throw InvalidArgument(std::string(source) + ": empty CSV (no header row)");
   return t;

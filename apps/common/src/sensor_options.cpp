@@ -1,20 +1,78 @@
 #include "apps/sensor_options.hpp"
 
 #include <algorithm>
+#include <iostream>
 
 #include "daylight/error.hpp"
 
 namespace apps {
 
 void SceneFrameOptions::add_to(CLI::App& app) {
-  app.add_option("--up", up, "Up axis of the scene file: y or z")->capture_default_str();
+  m_program = "daylight " + app.get_name();
+  app.add_option("scene,--scene", scene, "Scene file: .obj (+ .mtl) or .gltf/.glb (positional SCENE or --scene FILE)");
+  app.add_option("--up", up,
+                 "Up axis of the scene file: auto, y or z. auto = y for glTF/GLB (fixed by the glTF 2.0 spec) and z for "
+                 "OBJ (architectural CAD exports and the bundled scenes; OBJ has no convention)")
+      ->capture_default_str();
   app.add_option("--north", north_deg, "Rotation of project north from true north, degrees clockwise [−360, 360]")
       ->capture_default_str();
+  app.add_option("--units", units,
+                 "Length unit of the scene file's coordinates: m, cm, mm, in, ft (glTF is metres by its spec; another unit "
+                 "scales it, for exporters that ignore that). Sensor files and every other length option are metres")
+      ->capture_default_str();
+  app.add_option("--materials", materials,
+                 "Materials table CSV (columns name, kind opaque|glass|translucent, reflectance, transmittance, optional "
+                 "ior, double_sided): overrides the scene file's materials by name");
 }
 
 void SceneFrameOptions::validate() const {
-  if (up != "y" && up != "z") throw dl::InvalidArgument("--up = '" + up + "' (valid: y, z)");
+  if (scene.empty()) throw dl::InvalidArgument("the scene file is required: SCENE (positional) or --scene FILE");
+  if (up != "auto" && up != "y" && up != "z") throw dl::InvalidArgument("--up = '" + up + "' (valid: auto, y, z)");
   dl::require_in_range("--north", north_deg, -360.0, 360.0, "°");
+  (void)length_unit_m(units, "--units");
+}
+
+dl::UpAxis SceneFrameOptions::up_axis() const {
+  if (up == "y") return dl::UpAxis::PosY;
+  if (up == "z") return dl::UpAxis::PosZ;
+  const auto format = scene_format_of(scene);
+  return format ? conventional_up_axis(*format) : dl::UpAxis::PosZ;
+}
+
+std::string SceneFrameOptions::up_name() const { return up_axis() == dl::UpAxis::PosY ? "y" : "z"; }
+
+Mesh SceneFrameOptions::load(bool quiet, SceneLoadReport* report) const {
+  validate();
+  SceneLoadReport local;
+  SceneLoadReport& rep = report ? *report : local;
+  SceneLoadOptions options;
+  options.unit_m = unit_m();
+  if (!materials.empty()) options.material_table = read_material_table(materials);
+  Mesh mesh = load_scene(scene, up_axis(), north_rad(), options, &rep);
+  if (!quiet) {
+    for (const auto& w : rep.warnings) std::cerr << m_program << ": warning: " << w << "\n";
+    std::cerr << m_program << ": scene " << scene << ": " << mesh.triangles.size() << " triangles, " << mesh.materials.size()
+              << " materials; up " << up_name() << (up == "auto" ? " (auto)" : "") << ", units " << units << ", north "
+              << dl::format_value(north_deg) << "°; bounding box " << describe_bounds(mesh.bounds()) << "\n";
+  }
+  return mesh;
+}
+
+nlohmann::ordered_json SceneFrameOptions::summary_json(const Mesh& mesh) const {
+  const Bounds b = mesh.bounds();
+  const dl::Vec3 d = b.size();
+  nlohmann::ordered_json j;
+  j["file"] = scene;
+  j["up"] = up_name();
+  j["up_option"] = up;
+  j["north_deg"] = north_deg;
+  j["units"] = units;
+  j["materials_table"] = materials.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(materials);
+  j["bounding_box_m"] = {{"frame", "world ENU (x east, y north, z up)"},
+                         {"min", {b.lo.x, b.lo.y, b.lo.z}},
+                         {"max", {b.hi.x, b.hi.y, b.hi.z}},
+                         {"size", {d.x, d.y, d.z}}};
+  return j;
 }
 
 void SensorOptions::add_to(CLI::App& app) {

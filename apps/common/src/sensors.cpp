@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <limits>
 #include <sstream>
 
@@ -14,16 +15,23 @@ namespace apps {
 using dl::Vec3;
 
 std::vector<Sensor> read_sensors_csv(const std::filesystem::path& path, dl::UpAxis up, double north_rad) {
-  const CsvTable table = read_csv_file(path.string());
-  const std::string src = path.string();
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw dl::InvalidArgument("cannot open sensor file '" + path.string() + "' for reading");
+  return read_sensors_csv(in, path.string(), up, north_rad);
+}
+
+std::vector<Sensor> read_sensors_csv(std::istream& in, const std::string& src, dl::UpAxis up, double north_rad) {
+  dl::require_finite("north angle [rad]", north_rad);
+  const CsvTable table = parse_csv(in, src);
   const std::size_t cx = table.require_column("x", src), cy = table.require_column("y", src),
                     cz = table.require_column("z", src), cnx = table.require_column("nx", src),
                     cny = table.require_column("ny", src), cnz = table.require_column("nz", src);
+  if (table.rows.empty()) throw dl::InvalidArgument(src + ": no sensors (a header row and no data rows)");
   std::vector<Sensor> out;
   out.reserve(table.rows.size());
   for (std::size_t r = 0; r < table.rows.size(); ++r) {
     const auto& row = table.rows[r];
-    const std::string what = src + " data row " + std::to_string(r + 1);
+    const std::string what = src + ":" + std::to_string(table.row_lines[r]);
     const Vec3 p{parse_double(row[cx], what + " x"), parse_double(row[cy], what + " y"), parse_double(row[cz], what + " z")};
     const Vec3 n{parse_double(row[cnx], what + " nx"), parse_double(row[cny], what + " ny"),
                  parse_double(row[cnz], what + " nz")};

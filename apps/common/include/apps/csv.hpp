@@ -14,6 +14,7 @@ namespace apps {
 struct CsvTable {
   std::vector<std::string> header;
   std::vector<std::vector<std::string>> rows;
+  std::vector<std::size_t> row_lines;  ///< 1-based line number where each row starts (for messages)
   /// Column index of `name`, or nullopt.
   std::optional<std::size_t> column(std::string_view name) const;
   /// Column index of `name`; throws dl::InvalidArgument naming the file, the column and the

@@ -1,12 +1,15 @@
 #pragma once
-// The scene-frame and sensor options shared by `daylight transfer` and `daylight study`:
-//   --up y|z  --north DEG
+// The scene and sensor options shared by every program that loads a scene (study, transfer, render, view,
+// animate) — one vocabulary, one default each:
+//   SCENE (positional; --scene FILE is the same option)  --up auto|y|z  --north DEG  --units m|cm|mm|in|ft
+//   --materials FILE.csv
 //   --sensors FILE.csv | --grid-surface NAME | --grid-rect X0,Y0,X1,Y1   [--grid-height M] [--grid-spacing M]
 
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include "apps/scene_io.hpp"
 #include "apps/sensors.hpp"
@@ -15,13 +18,30 @@
 namespace apps {
 
 struct SceneFrameOptions {
-  std::string up = "z";
-  double north_deg = 0.0;
+  std::string scene;          ///< the scene file (positional SCENE, or --scene FILE)
+  std::string up = "auto";    ///< "auto" (glTF/GLB: y, OBJ: z), "y" or "z"
+  double north_deg = 0.0;     ///< [−360, 360]
+  std::string units = "m";    ///< length unit of the scene file: m, cm, mm, in, ft
+  std::string materials;      ///< materials table CSV (empty = none)
   void add_to(CLI::App& app);
-  /// Throws dl::InvalidArgument naming the option, the value and the valid values/range.
+  /// Throws dl::InvalidArgument naming the option, the value and the valid values/range (and when no
+  /// scene is given).
   void validate() const;
-  dl::UpAxis up_axis() const { return up == "y" ? dl::UpAxis::PosY : dl::UpAxis::PosZ; }
+  /// The up axis for this scene file (--up auto resolved by its extension, apps::conventional_up_axis).
+  dl::UpAxis up_axis() const;
+  /// "y" or "z": the resolved up axis, for outputs.
+  std::string up_name() const;
   double north_rad() const { return dl::deg_to_rad(north_deg); }
+  /// Length of one scene-file unit [m].
+  double unit_m() const { return length_unit_m(units); }
+  /// Validates, reads the materials table and loads the scene; unless `quiet`, prints its warnings and one
+  /// line with the triangle count, frame, units and bounding box (metres, world frame) on stderr.
+  Mesh load(bool quiet, SceneLoadReport* report = nullptr) const;
+  /// {"file", "up", "up_option", "north_deg", "units", "materials_table", "bounding_box_m": {"min", "max", "size"}}.
+  nlohmann::ordered_json summary_json(const Mesh& mesh) const;
+
+ private:
+  std::string m_program = "daylight";  ///< "daylight <subcommand>", for stderr lines
 };
 
 struct SensorOptions {

@@ -4,6 +4,7 @@
 // over a named surface of a scene, as architects set up work planes.
 
 #include <filesystem>
+#include <istream>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,8 @@ struct Sensor {
 /// dl::world_from_scene(up, north). Normals are normalised; a zero or non-finite one is an error naming the
 /// line. Throws dl::InvalidArgument.
 std::vector<Sensor> read_sensors_csv(const std::filesystem::path& path, dl::UpAxis up, double north_rad);
+/// The same from a stream; `source` names it in messages ("source:line: ...").
+std::vector<Sensor> read_sensors_csv(std::istream& in, const std::string& source, dl::UpAxis up, double north_rad);
 
 /// Writes sensors back in the scene frame (the inverse conversion), `x,y,z,nx,ny,nz`.
 void write_sensors_csv(const std::filesystem::path& path, const std::vector<Sensor>& sensors, dl::UpAxis up,
