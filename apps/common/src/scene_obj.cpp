@@ -572,8 +572,9 @@ class ObjReader {
       const std::size_t n = p.kind == 'v' ? m_positions.size() : p.kind == 't' ? m_texcoords : m_normals.size();
       if (static_cast<unsigned long long>(p.index) > n) {
         const char* what = p.kind == 'v' ? "vertex" : p.kind == 't' ? "texture-coordinate" : "normal";
+        const char* whats = p.kind == 'v' ? "vertices" : p.kind == 't' ? "texture coordinates" : "normals";
         throw dl::InvalidArgument(m_name + ":" + std::to_string(p.line) + ": " + what + " index " + std::to_string(p.index) +
-                                  " is out of range (the file has " + std::to_string(n) + " " + what + "s; valid: 1 … " +
+                                  " is out of range (the file has " + std::to_string(n) + " " + whats + "; valid: 1 … " +
                                   std::to_string(n) + ")");
       }
     }
