@@ -130,10 +130,11 @@ int run(Options o) {
   // ---- Inputs -------------------------------------------------------------------------------------------
   apps::StudyInput in;
   apps::SceneLoadReport load_report;
-  in.mesh = o.frame.load(o.quiet, &load_report);
+  in.mesh = o.frame.load(&load_report);
   ordered_json scene_json = o.frame.summary_json(in.mesh);
   const ordered_json materials_json = apps::materials_listing(in.mesh.materials, in.mesh.material_use());
   in.sensors = o.sensors.resolve(in.mesh, o.frame);
+  o.frame.print_summary(in.mesh, load_report, o.quiet);  // after every input is read: bad input gives one line
   in.sun = o.sun;
   in.sky = sky;
   in.times = times;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -15,6 +16,7 @@
 
 #include "apps/command.hpp"
 #include "apps/csv.hpp"
+#include "apps/sun_batch.hpp"
 #include "daylight/error.hpp"
 #include "daylight/location.hpp"
 #include "daylight/sun.hpp"
@@ -45,25 +47,11 @@ constexpr const char* kExampleLat = "51d28'40\"N";
 constexpr const char* kExampleLon = "0d00'05\"W";
 constexpr double kExampleElevation_m = 46.0;
 
-std::string fixed(double v, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v + 0.0);
-  return buf;
-}
-
+std::string fixed(double v, int decimals) { return apps::fixed_decimals(v, decimals); }
 std::optional<double> parse_delta_t(const std::string& text, const std::string& what) {
-  if (text.empty()) return std::nullopt;
-  const double v = apps::parse_double(text, what);
-  dl::require_in_range(what, v, -8000.0, 8000.0, "s");
-  return v;
+  return apps::parse_delta_t_s(text, what);
 }
-
-dl::Atmosphere make_atmosphere(double pressure_hpa, double temperature_c, const std::string& p_name,
-                               const std::string& t_name) {
-  dl::require_in_range(p_name, pressure_hpa, 0.0, 1200.0, "hPa");
-  dl::require_in_range(t_name, temperature_c, -100.0, 100.0, "°C");
-  return dl::Atmosphere{pressure_hpa, temperature_c};
-}
+using apps::make_atmosphere;
 
 dl::CivilTime parse_time_option(const std::string& text) {
   if (text == "now") {
@@ -75,9 +63,7 @@ dl::CivilTime parse_time_option(const std::string& text) {
   return dl::parse_iso8601(text, date_only ? std::optional<int>(0) : std::nullopt, "--time");
 }
 
-std::string optional_time(const std::optional<double>& jd, int offset_min) {
-  return jd ? dl::format_iso8601(*jd, offset_min) : std::string{};
-}
+std::string optional_time(const std::optional<double>& jd, int offset_min) { return apps::optional_iso8601(jd, offset_min); }
 
 nlohmann::json json_time(const std::optional<double>& jd, int offset_min) {
   return jd ? nlohmann::json(dl::format_iso8601(*jd, offset_min)) : nlohmann::json(nullptr);
@@ -275,86 +261,15 @@ int run_example(const SunOptions& o) {
   return print_path(where, local, std::nullopt, air, algorithm, o.step_min, "text");
 }
 
-// ---- batch CSV ---------------------------------------------------------------------------------------
+// ---- batch CSV (apps/sun_batch.hpp) -----------------------------------------------------------------
 int run_batch(const SunOptions& o) {
   const dl::SunAlgorithm algorithm = dl::parse_sun_algorithm(o.algorithm, "--algorithm");
-  const apps::CsvTable table = apps::read_csv_file(o.input);
-  const std::size_t c_utc = table.require_column("utc", o.input);
-  const std::size_t c_lat = table.require_column("lat_deg", o.input);
-  const std::size_t c_lon = table.require_column("lon_deg", o.input);
-  const auto c_elev = table.column("elev_m");
-  const auto c_dt = table.column("delta_t_s");
-  const auto c_p = table.column("pressure_hpa");
-  const auto c_t = table.column("temperature_c");
-  const auto c_off = table.column("utc_offset");
-
-  std::vector<std::string> header = table.header;
-  const std::vector<std::string> added{"zenith_deg", "azimuth_deg", "elevation_deg", "apparent_elevation_deg",
-                                       "declination_deg", "equation_of_time_min", "sunrise_utc", "solar_noon_utc",
-                                       "sunset_utc", "day_status", "error"};
-  header.insert(header.end(), added.begin(), added.end());
-  apps::write_csv_row(std::cout, header);
-
-  // Rows of a time series share the day and place: remember the last day's events.
-  struct EventKey {
-    double day_start = NAN, lat = NAN, lon = NAN, dt = NAN;
-  } last_key;
-  dl::SunEvents last_events;
-
-  std::size_t bad = 0;
-  std::string first_error;
-  std::vector<std::string> out;
-  for (std::size_t r = 0; r < table.rows.size(); ++r) {
-    const auto& row = table.rows[r];
-    out = row;
-    try {
-      auto cell = [&](const std::optional<std::size_t>& c) -> std::string {
-        return c && !row[*c].empty() ? row[*c] : std::string{};
-      };
-      const dl::CivilTime t_utc = dl::parse_iso8601(row[c_utc], 0, "utc");
-      const double lat = dl::parse_latitude_deg(row[c_lat], "lat_deg");
-      const double lon = dl::parse_longitude_deg(row[c_lon], "lon_deg");
-      const std::string e = cell(c_elev);
-      const double elev = e.empty() ? 0.0 : apps::parse_double(e, "elev_m");
-      const dl::Location where = dl::Location::from_degrees(lat, lon, elev);
-      const std::string dts = cell(c_dt);
-      const auto dt = parse_delta_t(dts, "delta_t_s");
-      const std::string ps = cell(c_p), ts = cell(c_t);
-      const dl::Atmosphere air =
-          make_atmosphere(ps.empty() ? 1013.25 : apps::parse_double(ps, "pressure_hpa"),
-                          ts.empty() ? 15.0 : apps::parse_double(ts, "temperature_c"), "pressure_hpa", "temperature_c");
-      const dl::Instant t = dl::Instant::from_civil(t_utc, dt);
-      const dl::SolarPosition p = dl::solar_position(t, where, air, algorithm);
-      const std::string offs = cell(c_off);
-      double day_start;
-      if (!offs.empty()) {
-        const int off = dl::parse_utc_offset_min(offs, "utc_offset");
-        day_start = dl::local_day_start_jd_ut(dl::civil_from_julian_day(t.jd_ut, off, 0));
-      } else {
-        day_start = dl::mean_solar_day_start_jd_ut(t.jd_ut, lon);
-      }
-      if (!(day_start == last_key.day_start && lat == last_key.lat && lon == last_key.lon && t.delta_t_s == last_key.dt)) {
-        last_events = dl::sun_events(day_start, where, t.delta_t_s);
-        last_key = {day_start, lat, lon, t.delta_t_s};
-      }
-      const dl::SunEvents& ev = last_events;
-      using dl::rad_to_deg;
-      out.insert(out.end(), {fixed(rad_to_deg(p.zenith_rad), 6), fixed(rad_to_deg(p.azimuth_rad), 6),
-                             fixed(rad_to_deg(p.elevation_rad), 6), fixed(rad_to_deg(p.apparent_elevation_rad), 6),
-                             fixed(rad_to_deg(p.declination_rad), 6), fixed(p.equation_of_time_min, 6),
-                             optional_time(ev.sunrise_jd_ut, 0), dl::format_iso8601(ev.solar_noon_jd_ut, 0),
-                             optional_time(ev.sunset_jd_ut, 0), dl::to_string(ev.status), ""});
-    } catch (const std::exception& e) {
-      out = row;
-      out.resize(row.size() + added.size() - 1);
-      out.push_back(e.what());
-      if (bad++ == 0) first_error = "row " + std::to_string(r + 1) + ": " + e.what();
-    }
-    apps::write_csv_row(std::cout, out);
-  }
-  if (bad > 0) {
-    std::cerr << "daylight: error: " << bad << " of " << table.rows.size() << " rows of " << o.input
-              << " failed (see their error column); first: " << first_error << "\n";
+  std::ifstream in(o.input, std::ios::binary);
+  if (!in) throw dl::InvalidArgument("cannot open '" + o.input + "' for reading");
+  const apps::SunBatchResult r = apps::run_sun_batch(in, o.input, algorithm, std::cout);
+  if (r.failed > 0) {
+    std::cerr << "daylight: error: " << r.failed << " of " << r.rows << " rows of " << o.input
+              << " failed (see their error column); first: " << r.first_error << "\n";
     return 1;
   }
   return 0;

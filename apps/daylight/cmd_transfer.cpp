@@ -162,8 +162,9 @@ int run(Options o) {
 
   // ---- Inputs ------------------------------------------------------------------------------------------
   apps::SceneLoadReport report;
-  const apps::Mesh mesh = o.frame.load(o.quiet, &report);
+  const apps::Mesh mesh = o.frame.load(&report);
   const std::vector<apps::Sensor> sensors = o.sensors.resolve(mesh, o.frame);
+  o.frame.print_summary(mesh, report, o.quiet);  // after every input is read: bad input gives one line
   const std::size_t begin = sensors.size() * shard_index / shard_count;
   const std::size_t end = sensors.size() * (shard_index + 1) / shard_count;
   std::vector<dl::SamplePoint> points;

@@ -102,7 +102,8 @@ class PrtScene {
     m_options = o;
     const auto t0 = std::chrono::steady_clock::now();
     apps::SceneLoadReport report;
-    const apps::Mesh mesh = o.load(o.quiet, &report);
+    const apps::Mesh mesh = o.load(&report);
+    o.print_summary(mesh, report, o.quiet);
     dl::SceneGeometry g = mesh.geometry();
     if (o.max_edge_m > 0.0) g = conforming_refine(g, o.max_edge_m);
     g = split_by_reflectance(g);

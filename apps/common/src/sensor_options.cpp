@@ -41,21 +41,20 @@ dl::UpAxis SceneFrameOptions::up_axis() const {
 
 std::string SceneFrameOptions::up_name() const { return up_axis() == dl::UpAxis::PosY ? "y" : "z"; }
 
-Mesh SceneFrameOptions::load(bool quiet, SceneLoadReport* report) const {
+Mesh SceneFrameOptions::load(SceneLoadReport* report) const {
   validate();
-  SceneLoadReport local;
-  SceneLoadReport& rep = report ? *report : local;
   SceneLoadOptions options;
   options.unit_m = unit_m();
   if (!materials.empty()) options.material_table = read_material_table(materials);
-  Mesh mesh = load_scene(scene, up_axis(), north_rad(), options, &rep);
-  if (!quiet) {
-    for (const auto& w : rep.warnings) std::cerr << m_program << ": warning: " << w << "\n";
-    std::cerr << m_program << ": scene " << scene << ": " << mesh.triangles.size() << " triangles, " << mesh.materials.size()
-              << " materials; up " << up_name() << (up == "auto" ? " (auto)" : "") << ", units " << units << ", north "
-              << dl::format_value(north_deg) << "°; bounding box " << describe_bounds(mesh.bounds()) << "\n";
-  }
-  return mesh;
+  return load_scene(scene, up_axis(), north_rad(), options, report);
+}
+
+void SceneFrameOptions::print_summary(const Mesh& mesh, const SceneLoadReport& report, bool quiet) const {
+  if (quiet) return;
+  for (const auto& w : report.warnings) std::cerr << m_program << ": warning: " << w << "\n";
+  std::cerr << m_program << ": scene " << scene << ": " << mesh.triangles.size() << " triangles, " << mesh.materials.size()
+            << " materials; up " << up_name() << (up == "auto" ? " (auto)" : "") << ", units " << units << ", north "
+            << dl::format_value(north_deg) << "°; bounding box " << describe_bounds(mesh.bounds()) << "\n";
 }
 
 nlohmann::ordered_json SceneFrameOptions::summary_json(const Mesh& mesh) const {

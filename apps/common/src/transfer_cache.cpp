@@ -206,6 +206,13 @@ TransferLoad read_transfer_file(const std::filesystem::path& path, std::uint64_t
     r.message = quoted(path) + " cannot be read";
     return r;
   }
+  return read_transfer_stream(in, size, path.string(), expected_key);
+}
+
+TransferLoad read_transfer_stream(std::istream& in, std::uint64_t size, const std::string& source,
+                                  std::uint64_t expected_key) {
+  TransferLoad r;
+  const std::filesystem::path path(source);
   auto corrupt = [&](const std::string& why) {
     r.status = CacheStatus::Corrupt;
     r.message = quoted(path) + " is corrupt: " + why;

@@ -34,9 +34,12 @@ struct SceneFrameOptions {
   double north_rad() const { return dl::deg_to_rad(north_deg); }
   /// Length of one scene-file unit [m].
   double unit_m() const { return length_unit_m(units); }
-  /// Validates, reads the materials table and loads the scene; unless `quiet`, prints its warnings and one
-  /// line with the triangle count, frame, units and bounding box (metres, world frame) on stderr.
-  Mesh load(bool quiet, SceneLoadReport* report = nullptr) const;
+  /// Validates, reads the materials table and loads the scene (prints nothing).
+  Mesh load(SceneLoadReport* report = nullptr) const;
+  /// Unless `quiet`: the load's warnings and one line with the triangle count, frame, units and bounding
+  /// box (metres, world frame) on stderr. Call it once every input is read, so that bad input still gives
+  /// exactly one line on stderr.
+  void print_summary(const Mesh& mesh, const SceneLoadReport& report, bool quiet) const;
   /// {"file", "up", "up_option", "north_deg", "units", "materials_table", "bounding_box_m": {"min", "max", "size"}}.
   nlohmann::ordered_json summary_json(const Mesh& mesh) const;
 

@@ -13,6 +13,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <istream>
 #include <span>
 #include <string>
 #include <utility>
@@ -71,6 +72,9 @@ struct TransferLoad {
 /// Reads and verifies a transfer file. expected_key = 0 accepts any key (merge, inspection). Never throws
 /// for a bad file: the status says what is wrong.
 TransferLoad read_transfer_file(const std::filesystem::path& path, std::uint64_t expected_key);
+/// The same from a stream of `size` bytes; `name` stands for the file in messages (used by the fuzzer).
+TransferLoad read_transfer_stream(std::istream& in, std::uint64_t size, const std::string& name,
+                                  std::uint64_t expected_key);
 
 /// Merges the shards of one computation (same key and shard count, every index once) into one file's
 /// content, fields concatenated in point order. Throws dl::InvalidArgument naming the problem.
