@@ -328,7 +328,10 @@ int run(Options o) {
   apps::write_png(out / "plan.png", apps::render_plan(r.sensors, plan_values, plan));
   const double total_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   summary["timings"]["total_wall_s"] = total_wall;
-  apps::write_file_atomically(out / "summary.json", [&](std::ostream& f) { f << summary.dump(2) << "\n"; });
+  // Names and paths come from files in any encoding: bytes that are not UTF-8 become U+FFFD, not an exception.
+  apps::write_file_atomically(out / "summary.json", [&](std::ostream& f) {
+    f << summary.dump(2, ' ', false, ordered_json::error_handler_t::replace) << "\n";
+  });
 
   // ---- Short report on stdout ---------------------------------------------------------------------------
   std::cout << "daylight study: " << n << " sensors, " << r.times.size() << " time(s), sky "

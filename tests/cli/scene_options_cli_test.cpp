@@ -174,3 +174,17 @@ TEST(SceneOptionsCli, SceneAliasIsThePositional) {
   EXPECT_EQ(fa.file.key, fb.file.key);  // same geometry, sensors and settings
   EXPECT_TRUE(fa.file.field("sensors").sky == fb.file.field("sensors").sky);
 }
+
+TEST(SceneOptionsCli, StudySummaryIsValidJsonWhateverTheNamesEncoding) {
+  // A Windows-1252 material name (and directory name) from a CAD export: summary.json stays valid UTF-8.
+  const auto dir = cli_test::scratch("scene_latin1");
+  const fs::path sub = dir / "Entw\xFCrfe";
+  fs::create_directories(sub);
+  write(sub / "w.mtl", "newmtl Wand_Wei\xDF\nKd 0.2 0.2 0.2\n");
+  write(sub / "w.obj", "mtllib w.mtl\nv 0 0 0\nv 200 0 0\nv 200 200 0\nv 0 200 0\nusemtl Wand_Wei\xDF\nf 1 2 3 4\n");
+  const auto r = run_daylight("study --quiet " + q(sub / "w.obj") + " --units cm --grid-rect 0,0,1,1 --grid-height 0.5" +
+                              kFastStudy + "--out " + q(dir / "out"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto s = nlohmann::json::parse(cli_test::slurp(dir / "out" / "summary.json"));
+  EXPECT_EQ(s["materials"][0]["name"], "Wand_Wei\xEF\xBF\xBD");
+}

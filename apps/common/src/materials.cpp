@@ -40,6 +40,33 @@ namespace {
 
 constexpr double kIorMin = 1.0, kIorMax = 5.0;
 
+// Names come from files in any encoding (Windows-1252 exports are common); JSON must be UTF-8: every
+// byte that is not part of a well-formed UTF-8 sequence becomes U+FFFD.
+std::string valid_utf8(std::string_view s) {
+  std::string out;
+  out.reserve(s.size());
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    std::size_t n = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
+    bool ok = n > 0 && i + n <= s.size();
+    for (std::size_t k = 1; ok && k < n; ++k) ok = (static_cast<unsigned char>(s[i + k]) >> 6) == 0x2;
+    if (ok && n > 1) {  // no overlong forms, surrogates or code points above U+10FFFF
+      const auto c1 = static_cast<unsigned char>(s[i + 1]);
+      ok = !(n == 2 && c < 0xC2) && !(n == 3 && c == 0xE0 && c1 < 0xA0) && !(n == 3 && c == 0xED && c1 >= 0xA0) &&
+           !(n == 4 && c == 0xF0 && c1 < 0x90) && !(n == 4 && (c > 0xF4 || (c == 0xF4 && c1 >= 0x90)));
+    }
+    if (ok) {
+      out.append(s.substr(i, n));
+      i += n;
+    } else {
+      out += "\xEF\xBF\xBD";
+      ++i;
+    }
+  }
+  return out;
+}
+
 // "file:line: field = 'text' ..." messages of the table.
 [[noreturn]] void bad_cell(const std::string& where, const std::string& field, const std::string& text,
                            const std::string& why) {
@@ -171,13 +198,13 @@ void warn_defaulted_materials(const std::vector<Material>& materials, const std:
 
 nlohmann::ordered_json materials_listing(const std::vector<Material>& materials, const std::vector<std::size_t>& used) {
   auto source = [](const ValueSource& s) {
-    return nlohmann::ordered_json{{"origin", to_string(s.origin)}, {"detail", s.detail}};
+    return nlohmann::ordered_json{{"origin", to_string(s.origin)}, {"detail", valid_utf8(s.detail)}};
   };
   nlohmann::ordered_json list = nlohmann::ordered_json::array();
   for (std::size_t i = 0; i < materials.size(); ++i) {
     const Material& m = materials[i];
     nlohmann::ordered_json j;
-    j["name"] = m.name;
+    j["name"] = valid_utf8(m.name);
     if (!used.empty()) j["triangles"] = i < used.size() ? used[i] : 0;
     j["kind"] = to_string(m.kind);
     j["reflectance"] = m.reflectance;

@@ -297,7 +297,7 @@ class GltfReader {
   static double component(const View& v, std::size_t i, int c) {
     const unsigned char* p = v.data + i * v.stride + static_cast<std::size_t>(c * v.component_size);
     switch (v.component_type) {
-      case TINYGLTF_COMPONENT_TYPE_FLOAT: { float x; std::memcpy(&x, p, 4); return x; }
+      case TINYGLTF_COMPONENT_TYPE_FLOAT: { float x; std::memcpy(&x, p, 4); return static_cast<double>(x); }
       case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: { std::uint32_t x; std::memcpy(&x, p, 4); return v.normalized ? x / 4294967295.0 : x; }
       case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { std::uint16_t x; std::memcpy(&x, p, 2); return v.normalized ? x / 65535.0 : x; }
       case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return v.normalized ? *p / 255.0 : *p;

@@ -94,6 +94,27 @@ dl::UpAxis conventional_up_axis(SceneFormat format) {
   return format == SceneFormat::Obj ? dl::UpAxis::PosZ : dl::UpAxis::PosY;
 }
 
+namespace {
+
+// |v| without overflow or underflow of |v|² (components up to 1e308).
+double length_of(const Vec3& v) {
+  const double m = std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)});
+  if (!(m > 1e-150 && m < 1e150)) return m > 0.0 && std::isfinite(m) ? m * glm::length(v / m) : m;
+  return glm::length(v);
+}
+
+// n / |n| without overflow or underflow for any finite non-zero n (1e200 or 1e-200 components); a zero
+// vector for a zero or non-finite one.
+Vec3 unit_or_zero(const Vec3& n) {
+  const double m = std::max({std::abs(n.x), std::abs(n.y), std::abs(n.z)});
+  if (!(m > 0.0) || !std::isfinite(m)) return Vec3(0.0);
+  if (m > 1e-150 && m < 1e150) return n / glm::length(n);  // the common case, as plain normalisation
+  const Vec3 s = n / m;
+  return s / glm::length(s);
+}
+
+}  // namespace
+
 void finish_mesh(Mesh& mesh, const std::vector<Vec3>& file_normals_per_corner, const SceneLoadOptions& options,
                  SceneLoadReport* report) {
   dl::require_in_range("smoothing angle [deg]", options.smoothing_angle_deg, 0.0, 180.0, "deg");
@@ -120,7 +141,7 @@ void finish_mesh(Mesh& mesh, const std::vector<Vec3>& file_normals_per_corner, c
     Vec3 c(0.0);
     if (ok) {
       c = glm::cross(mesh.positions[tri[1]] - mesh.positions[tri[0]], mesh.positions[tri[2]] - mesh.positions[tri[0]]);
-      a = 0.5 * glm::length(c);
+      a = 0.5 * length_of(c);
       ok = std::isfinite(a) && a > min_area;
     }
     if (!ok) {
@@ -128,7 +149,7 @@ void finish_mesh(Mesh& mesh, const std::vector<Vec3>& file_normals_per_corner, c
       continue;
     }
     kept.push_back(t);
-    face_normal.push_back(c / (2.0 * a));
+    face_normal.push_back(a < 1e150 ? c / (2.0 * a) : unit_or_zero(c));
     area.push_back(a);
   }
   if (report) {
@@ -138,7 +159,10 @@ void finish_mesh(Mesh& mesh, const std::vector<Vec3>& file_normals_per_corner, c
   }
   const bool use_file = options.use_file_normals && file_normals_per_corner.size() == nt * 3 &&
                         std::all_of(file_normals_per_corner.begin(), file_normals_per_corner.end(),
-                                    [](const Vec3& n) { return glm::dot(n, n) > 0.0 && std::isfinite(n.x + n.y + n.z); });
+                                    [](const Vec3& n) { return unit_or_zero(n) != Vec3(0.0); });
+  // Area weights; relative to the largest triangle where absolute ones could overflow when summed.
+  const double max_area = area.empty() ? 1.0 : *std::max_element(area.begin(), area.end());
+  const double weight_scale = max_area > 1e100 ? 1.0 / max_area : 1.0;
   // 2. Triangles around each vertex (compressed rows: incident[first[v] .. first[v + 1])).
   std::vector<std::size_t> first(nv + 1, 0), incident(3 * kept.size());
   for (std::size_t k = 0; k < kept.size(); ++k)
@@ -166,14 +190,14 @@ void finish_mesh(Mesh& mesh, const std::vector<Vec3>& file_normals_per_corner, c
       const std::uint32_t v = mesh.triangles[t][static_cast<std::size_t>(c)];
       Vec3 n(0.0);
       if (use_file) {
-        n = glm::normalize(file_normals_per_corner[t * 3 + static_cast<std::size_t>(c)]);
+        n = unit_or_zero(file_normals_per_corner[t * 3 + static_cast<std::size_t>(c)]);
       } else {
         for (std::size_t i = first[v]; i < first[v + 1]; ++i) {
           const std::size_t j = incident[i];
-          if (j == k || glm::dot(face_normal[j], face_normal[k]) >= cos_smooth) n += area[j] * face_normal[j];
+          if (j == k || glm::dot(face_normal[j], face_normal[k]) >= cos_smooth) n += (area[j] * weight_scale) * face_normal[j];
         }
-        const double len = glm::length(n);
-        n = len > 0.0 ? n / len : face_normal[k];
+        n = unit_or_zero(n);
+        if (n == Vec3(0.0)) n = face_normal[k];
       }
       std::uint32_t found = kNone;
       for (std::uint32_t j = head[v]; j != kNone; j = next[j])
@@ -247,7 +271,7 @@ Mesh load_scene_from_memory(std::string_view bytes, SceneFormat format, const st
 
   if (!raw.corner_normals.empty() && options.use_file_normals) {
     const auto bad = std::count_if(raw.corner_normals.begin(), raw.corner_normals.end(),
-                                   [](const Vec3& n) { return !(glm::dot(n, n) > 0.0); });
+                                   [](const Vec3& n) { return n == Vec3(0.0); });
     if (bad > 0)
       rep.warnings.push_back(name + ": " + std::to_string(bad) + " face corner(s) have a zero normal: all normals computed from the faces");
   }

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <vector>
 
 #include "apps/csv.hpp"
@@ -54,8 +55,9 @@ SunBatchResult run_sun_batch(std::istream& in, const std::string& source, dl::Su
   write_csv_row(out_csv, header);
 
   // Rows of a time series share the day and place: remember the last day's events.
+  constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
   struct EventKey {
-    double day_start = NAN, lat = NAN, lon = NAN, dt = NAN;
+    double day_start = kNone, lat = kNone, lon = kNone, dt = kNone;
   } last_key;
   dl::SunEvents last_events;
 

@@ -304,7 +304,8 @@ TransferFile merge_transfer_shards(const std::vector<TransferFile>& shards) {
         continue;
       }
       pts = field.points;
-      auto it = std::find_if(out.fields.begin(), out.fields.end(), [&](const auto& p) { return p.first == name; });
+      const std::string& field_name = name;  // (clang 14 cannot capture a structured binding)
+      auto it = std::find_if(out.fields.begin(), out.fields.end(), [&](const auto& p) { return p.first == field_name; });
       if (it == out.fields.end()) {
         if (i != 0) throw dl::InvalidArgument("merge: field '" + name + "' appears only from shard " + std::to_string(i + 1));
         out.fields.emplace_back(name, field);

@@ -110,7 +110,8 @@ void apply_material_table(std::vector<Material>& materials, const MaterialTable&
 void warn_defaulted_materials(const std::vector<Material>& materials, const std::vector<std::size_t>& used,
                               std::vector<std::string>* warnings);
 
-/// Every material with its values and their sources, for summaries:
+/// Every material with its values and their sources, for summaries (names and details made valid UTF-8,
+/// a byte that is not becoming U+FFFD):
 /// [{"name", "triangles", "kind", "reflectance", "transmittance", "ior", "double_sided",
 ///   "sources": {"kind": {"origin", "detail"}, ...}}, ...]. `used` as above (may be empty).
 nlohmann::ordered_json materials_listing(const std::vector<Material>& materials, const std::vector<std::size_t>& used);
