@@ -119,6 +119,29 @@ class GltfReader {
  private:
   [[noreturn]] void fail(const std::string& what) const { throw dl::InvalidArgument("glTF '" + m_name + "' " + what); }
 
+  // tinygltf converts JSON to its Value recursively: ~50 000 nested arrays overflow the stack (a crash, not
+  // an error). glTF itself nests about 6 deep; `extras` may hold application JSON.
+  static constexpr int kMaxJsonDepth = 512;
+
+  void check_json_depth(std::string_view json) const {
+    int depth = 0;
+    bool in_string = false;
+    for (std::size_t i = 0; i < json.size(); ++i) {
+      const char c = json[i];
+      if (in_string) {
+        if (c == '\\') ++i;
+        else if (c == '"') in_string = false;
+      } else if (c == '"') {
+        in_string = true;
+      } else if (c == '[' || c == '{') {
+        if (++depth > kMaxJsonDepth)
+          fail("nests JSON deeper than " + std::to_string(kMaxJsonDepth) + " levels (at byte " + std::to_string(i) + ")");
+      } else if (c == ']' || c == '}') {
+        --depth;
+      }
+    }
+  }
+
   void check_container(std::string_view bytes, bool binary) const {
     if (bytes.size() > std::numeric_limits<unsigned int>::max()) fail("is larger than 4 GiB");
     const bool magic = bytes.size() >= 4 && bytes.substr(0, 4) == "glTF";
@@ -133,6 +156,11 @@ class GltfReader {
       while (i < bytes.size() && (bytes[i] == ' ' || bytes[i] == '\t' || bytes[i] == '\r' || bytes[i] == '\n')) ++i;
       if (i == bytes.size() || bytes[i] != '{')
         fail("is not a glTF JSON file: it does not start with a JSON object ('{')");
+      check_json_depth(bytes);
+    } else if (bytes.size() >= 20) {
+      std::uint32_t json_length = 0;
+      std::memcpy(&json_length, bytes.data() + 12, 4);
+      check_json_depth(bytes.substr(20, json_length));  // tinygltf checks the chunk against the file
     }
   }
 
