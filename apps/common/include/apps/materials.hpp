@@ -17,8 +17,10 @@
 //   d wins and a warning says so. So ρ + τ ≤ 1, and d = 1 (the default) leaves ρ = Y(Kd), τ = 0.
 //   Kind: glass when τ > 0 and the material is not marked diffuse, translucent when τ > 0 and marked
 //   diffuse (`illum 0` or `illum 1`: Wavefront's models without a specular highlight), else opaque.
-//   n = Ni when Ni ∈ [1, 5]; another Ni is not used (exporters write Ni 0 on opaque materials) and is an
-//   error on a glass material. MTL has no sidedness: every MTL/OBJ material is two-sided.
+//   n = Ni when Ni ∈ [1, 5]; another Ni is not used (exporters write Ni 0 on opaque materials): a glass
+//   material without a usable Ni gets the default n and the warning below. A non-finite or unparsable
+//   value, or a colour/fraction outside [0, 1], is an error naming file:line. MTL has no sidedness:
+//   every MTL/OBJ material is two-sided.
 // From glTF 2.0:
 //   t = KHR_materials_transmission.transmissionFactor; without that extension and with alphaMode BLEND,
 //   t = 1 − alpha (baseColorFactor[3]) as a fallback; ρ = (1 − t)·Y(baseColorFactor), τ = t·Y(baseColorFactor)
