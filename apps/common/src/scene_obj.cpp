@@ -590,7 +590,7 @@ class ObjReader {
   }
 
   // Ear clipping of a polygon in its plane (Newell normal); a fan where the polygon is degenerate, too
-  // large (> 1024 corners) or no ear is found (self-intersecting).
+  // large (> 256 corners: ear clipping is O(n³) at worst) or no ear is found (self-intersecting).
   void polygon(const Face& f, RawMesh& out, bool with_normals) {
     const Corner* c = &m_corners[f.first];
     const std::size_t n = f.count;
@@ -621,8 +621,8 @@ class ObjReader {
     const double an[3] = {std::abs(N.x), std::abs(N.y), std::abs(N.z)};
     const int axis = an[0] >= an[1] && an[0] >= an[2] ? 0 : (an[1] >= an[2] ? 1 : 2);
     const bool degenerate = !(an[axis] > 0.0) || !std::isfinite(an[axis]);
-    if (degenerate || n > 1024) {
-      if (n > 1024 && !degenerate && m_large_polygons++ == 0)
+    if (degenerate || n > 256) {
+      if (n > 256 && !degenerate && m_large_polygons++ == 0)
         m_warnings.push_back(m_name + ":" + std::to_string(f.line) + ": a face with " + std::to_string(n) +
                              " corners is triangulated as a fan (correct only if it is convex)");
       for (std::size_t i = 1; i + 1 < n; ++i) triangle(f, c[0], c[i], c[i + 1], out, with_normals);
