@@ -206,6 +206,13 @@ TransferLoad read_transfer_file(const std::filesystem::path& path, std::uint64_t
     r.message = quoted(path) + " cannot be read";
     return r;
   }
+  return read_transfer_stream(in, size, path.string(), expected_key);
+}
+
+TransferLoad read_transfer_stream(std::istream& in, std::uint64_t size, const std::string& source,
+                                  std::uint64_t expected_key) {
+  TransferLoad r;
+  const std::filesystem::path path(source);
   auto corrupt = [&](const std::string& why) {
     r.status = CacheStatus::Corrupt;
     r.message = quoted(path) + " is corrupt: " + why;
@@ -297,7 +304,8 @@ TransferFile merge_transfer_shards(const std::vector<TransferFile>& shards) {
         continue;
       }
       pts = field.points;
-      auto it = std::find_if(out.fields.begin(), out.fields.end(), [&](const auto& p) { return p.first == name; });
+      const std::string& field_name = name;  // (clang 14 cannot capture a structured binding)
+      auto it = std::find_if(out.fields.begin(), out.fields.end(), [&](const auto& p) { return p.first == field_name; });
       if (it == out.fields.end()) {
         if (i != 0) throw dl::InvalidArgument("merge: field '" + name + "' appears only from shard " + std::to_string(i + 1));
         out.fields.emplace_back(name, field);
