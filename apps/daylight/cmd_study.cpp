@@ -20,6 +20,7 @@
 #include "apps/progress.hpp"
 #include "apps/materials.hpp"
 #include "apps/sensor_options.hpp"
+#include "apps/simulation_options.hpp"
 #include "apps/sky_options.hpp"
 #include "apps/study.hpp"
 #include "daylight/error.hpp"
@@ -44,14 +45,13 @@ struct Options {
   std::string from, to, step = "1h";
   apps::SkyOptions sky;
   apps::SunOptions sun;
-  apps::StudySettings settings;
+  apps::SimulationOptions simulation;
   std::vector<double> df_thresholds_pct{1.0, 2.0, 5.0};
   std::vector<double> lux_thresholds{100.0, 300.0, 500.0, 750.0};
   std::optional<double> median_diffuse_lx;
   std::optional<double> df_target_pct, df_minimum_target_pct;
   int reference_paths = 0;
   int reference_bounces = 8;
-  std::string sky_basis = "auto";
   std::string out;
   bool quiet = false;
 };
@@ -126,8 +126,7 @@ int run(Options o) {
   if (o.df_target_pct.has_value() != o.df_minimum_target_pct.has_value())
     throw dl::InvalidArgument("--df-target and --df-minimum-target must be given together");
   if (o.median_diffuse_lx) dl::require_in_range("--median-diffuse-illuminance", *o.median_diffuse_lx, 1.0, 1e5, "lx");
-  o.settings.sky_basis = dl::parse_sky_basis_mode(o.sky_basis);
-  o.settings.validate();
+  const apps::StudySettings settings = o.simulation.resolve();
 
   // ---- Inputs -------------------------------------------------------------------------------------------
   apps::StudyInput in;
@@ -141,7 +140,7 @@ int run(Options o) {
   in.sky = sky;
   in.times = times;
   in.step_h = step_h;
-  in.settings = o.settings;
+  in.settings = settings;
   in.reference_paths = o.reference_paths;
   in.reference_bounces = o.reference_bounces;
 
@@ -165,14 +164,14 @@ int run(Options o) {
                     {"zenith_luminance_model", dl::to_string(sky.zenith_model)},
                     {"ground_reflectance", sky.ground_reflectance},
                     {"turbidity", sky.turbidity}};
-  summary["settings"] = {{"bands", o.settings.bands}, {"rays", o.settings.rays}, {"bounce_rays", o.settings.bounce_rays}, {"bounces", o.settings.bounces},
-                         {"max_edge_m", o.settings.max_edge_m}, {"sun_disc_samples", o.settings.sun_disc_samples},
-                         {"sun_bounce_rays", o.settings.sun_bounce_rays}, {"seed", o.settings.seed},
-                         {"sun_algorithm", o.sun.algorithm}, {"sky_basis", o.sky_basis},
-                         {"sky_patches_mf", o.settings.sky_patches}, {"sky_patch_depth", o.settings.sky_patch_depth},
-                         {"sky_patch_rays", o.settings.sky_patch_rays},
-                         {"bounce_sky_patches_mf", o.settings.bounce_sky_patches},
-                         {"sh_error_target", o.settings.sh_error_target}};
+  summary["settings"] = {{"bands", settings.bands}, {"rays", settings.rays}, {"bounce_rays", settings.bounce_rays}, {"bounces", settings.bounces},
+                         {"max_edge_m", settings.max_edge_m}, {"sun_disc_samples", settings.sun_disc_samples},
+                         {"sun_bounce_rays", settings.sun_bounce_rays}, {"seed", settings.seed},
+                         {"sun_algorithm", o.sun.algorithm}, {"sky_basis", o.simulation.sky_basis},
+                         {"sky_patches_mf", settings.sky_patches}, {"sky_patch_depth", settings.sky_patch_depth},
+                         {"sky_patch_rays", settings.sky_patch_rays},
+                         {"bounce_sky_patches_mf", settings.bounce_sky_patches},
+                         {"sh_error_target", settings.sh_error_target}};
   {
     std::size_t patch_times = 0;
     for (const auto& st : r.times) patch_times += st.basis == dl::SkyBasis::Patches ? 1 : 0;
@@ -359,8 +358,8 @@ int run(Options o) {
 
   // ---- Short report on stdout ---------------------------------------------------------------------------
   std::cout << "daylight study: " << n << " sensors, " << r.times.size() << " time(s), sky "
-            << dl::sky_model_name(sky.model, sky.cie_type) << ", " << o.settings.bands << " bands, " << o.settings.rays
-            << " rays, " << o.settings.bounces << " bounces (" << o.settings.bounce_rays << " rays each)\n";
+            << dl::sky_model_name(sky.model, sky.cie_type) << ", " << settings.bands << " bands, " << settings.rays
+            << " rays, " << settings.bounces << " bounces (" << settings.bounce_rays << " rays each)\n";
   if (df_stats) {
     std::cout << "  daylight factor: mean " << fmt(df_stats->mean, 2) << " %, median " << fmt(df_stats->median, 2)
               << " %, min " << fmt(df_stats->min, 2) << " %, max " << fmt(df_stats->max, 2) << " %, uniformity "
@@ -400,31 +399,7 @@ apps::CommandRun setup_study(CLI::App& app) {
   app.add_option("--step", o->step, "Step of the series: 15min, 1h, 1d, ...")->capture_default_str();
   o->sun.add_to(app, /*with_time=*/false, /*with_angles=*/false);
   o->sky.add_to(app, "cie-overcast");
-  app.add_option("--bands", o->settings.bands, "SH bands of sky and transfer [1, 16]")->capture_default_str();
-  app.add_option("--rays", o->settings.rays, "Rays per sensor for the direct sky and ground light [16, 1048576]")->capture_default_str();
-  app.add_option("--bounce-rays", o->settings.bounce_rays, "Rays per bounce-mesh vertex and sensor gather [16, 1048576]")->capture_default_str();
-  app.add_option("--bounces", o->settings.bounces, "Interreflection bounces [0, 16]")->capture_default_str();
-  app.add_option("--max-edge", o->settings.max_edge_m, "Bounce mesh refinement: longest triangle edge, m [0.001, 100]")->capture_default_str();
-  app.add_option("--sun-disc-samples", o->settings.sun_disc_samples, "Visibility rays over the sun's disc [1, 256]")->capture_default_str();
-  app.add_option("--sun-bounce-rays", o->settings.sun_bounce_rays, "Gather rays per sensor for the sun's interreflection [16, 65536]")->capture_default_str();
-  app.add_option("--sky-basis", o->sky_basis,
-                 "Sky representation of the numbers: auto (SH where exact within --sh-error-target, else sky patches), sh, patches")
-      ->capture_default_str();
-  app.add_option("--sky-patches", o->settings.sky_patches,
-                 "Reinhart subdivision MF of the direct light's sky patches (MF 4 = 2305 patches) [1, 32]")->capture_default_str();
-  app.add_option("--sky-patch-depth", o->settings.sky_patch_depth,
-                 "Refinement levels of the sky-patch quadrature where visibility changes (cells of 1/2^depth of a patch) [1, 10]")
-      ->capture_default_str();
-  app.add_option("--sky-patch-rays", o->settings.sky_patch_rays,
-                 "With sky patches: rays per sensor that detect slivers of sky for the patch quadrature (instead of --rays) [16, 1048576]")
-      ->capture_default_str();
-  app.add_option("--bounce-sky-patches", o->settings.bounce_sky_patches,
-                 "Reinhart subdivision MF of the interreflected light's sky patches, 0 = SH [0, 32]")->capture_default_str();
-  app.add_option("--sh-error-target", o->settings.sh_error_target,
-                 "auto basis: SH is used where its error bound is at most this fraction of the horizontal sky illuminance [0, 1]")
-      ->capture_default_str();
-  app.add_option("--threads", o->settings.threads, "Worker threads (0 = all cores); results do not depend on it")->capture_default_str();
-  app.add_option("--seed", o->settings.seed, "Random seed of the ray directions")->capture_default_str();
+  o->simulation.add_to(app);
   app.add_option("--df-thresholds", o->df_thresholds_pct, "Daylight factors (%) whose area fractions are reported")->delimiter(',')->capture_default_str();
   app.add_option("--lux-thresholds", o->lux_thresholds, "Illuminances (lx) whose area fractions are reported")->delimiter(',')->capture_default_str();
   app.add_option("--median-diffuse-illuminance", o->median_diffuse_lx,

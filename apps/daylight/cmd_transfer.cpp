@@ -17,10 +17,12 @@
 #include "apps/scene_io.hpp"
 #include "apps/sensor_options.hpp"
 #include "apps/sensors.hpp"
+#include "apps/simulation_options.hpp"
 #include "apps/sky_options.hpp"
 #include "apps/transfer_cache.hpp"
 #include "daylight/error.hpp"
 #include "daylight/sky.hpp"
+#include "daylight/sky_basis.hpp"
 #include "daylight/sky_models.hpp"
 #include "daylight/transfer/transfer.hpp"
 #include "daylight/transfer_data.hpp"
@@ -33,22 +35,14 @@ namespace fs = std::filesystem;
 struct Options {
   apps::SceneFrameOptions frame;
   apps::SensorOptions sensors;
-  int bands = 3;
-  int rays = 4096;
-  int bounce_rays = 256;
-  int bounces = 8;
-  double max_edge_m = 0.5;
+  apps::SimulationOptions simulation;
   bool vertices = false;
-  std::uint64_t seed = 1;
-  int threads = 0;
   std::string shard;
   std::string out;
   std::string csv;
   bool no_illuminance = false;
   apps::SkyOptions sky;
   apps::SunOptions sun;
-  int sun_disc_samples = 1;
-  int sun_bounce_rays = 256;
   bool reference = false;
   int paths = 4096;
   int reference_bounces = 8;
@@ -58,13 +52,16 @@ struct Options {
   std::string merge_out;
 };
 
-std::string settings_text(const Options& o) {
+std::string settings_text(const Options& o, bool patches) {
   std::ostringstream s;
   s.precision(17);
-  s << "bands=" << o.bands << " rays=" << o.rays << " bounce_rays=" << o.bounce_rays << " bounces=" << o.bounces
-    << " max_edge_m=" << o.max_edge_m << " seed=" << o.seed << " vertices=" << o.vertices
-    << " direction=shared16 up=" << o.frame.up << " north_deg=" << o.frame.north_deg;
+  s << o.simulation.transfer_text(patches) << " vertices=" << o.vertices << " direction=shared16 up=" << o.frame.up_name()
+    << " north_deg=" << o.frame.north_deg;
   return s.str();
+}
+
+bool geometry_reflects(const dl::SceneGeometry& g) {
+  return std::any_of(g.triangle_reflectance.begin(), g.triangle_reflectance.end(), [](double r) { return r > 0.0; });
 }
 
 void note(const Options& o, const std::string& text) {
@@ -125,14 +122,7 @@ void write_csv(std::ostream& out, const Options& o, const std::vector<apps::Sens
 int run(Options o) {
   // ---- Validate ----------------------------------------------------------------------------------------
   if (o.frame.scene.empty()) throw dl::InvalidArgument("the scene file is required: SCENE or --scene FILE (or `daylight transfer merge`)");
-  dl::require_in_range("--bands", o.bands, 1, 16);
-  dl::require_in_range("--rays", o.rays, 1, 1 << 20);
-  dl::require_in_range("--bounce-rays", o.bounce_rays, 1, 1 << 20);
-  dl::require_in_range("--bounces", o.bounces, 0, 64);
-  dl::require_in_range("--max-edge", o.max_edge_m, 0.01, 1e6, "m");
-  dl::require_in_range("--threads", o.threads, 0, 4096);
-  dl::require_in_range("--sun-disc-samples", o.sun_disc_samples, 1, 4096);
-  dl::require_in_range("--sun-bounce-rays", o.sun_bounce_rays, 1, 1 << 20);
+  const apps::StudySettings settings = o.simulation.resolve();
   dl::require_in_range("--paths", o.paths, 1, 100'000'000);
   dl::require_in_range("--reference-bounces", o.reference_bounces, 0, 1000);
   o.frame.validate();
@@ -200,8 +190,8 @@ int run(Options o) {
     dl::ReferenceSettings rs;
     rs.paths = o.paths;
     rs.bounces = o.reference_bounces;
-    rs.seed = o.seed + 1000;
-    rs.threads = o.threads;
+    rs.seed = settings.seed + 1000;
+    rs.threads = settings.threads;
     const auto r = dl::reference_illuminance(scene, points, rsky, rs, progress);
     bar.finish();
     header << "# brute-force reference: " << o.paths << " paths, " << o.reference_bounces << " bounces, " << r.rays
@@ -213,7 +203,12 @@ int run(Options o) {
   }
 
   // ---- Transfer (cached) --------------------------------------------------------------------------------
-  const std::uint64_t key = apps::transfer_key(mesh, sensors, settings_text(o));
+  // Simulate only what the sky calls for: sky-patch coefficients unless the sky given is represented within
+  // the target by SH (without a sky — a transfer file for later skies — they are computed, unless --sky-basis sh).
+  const dl::SkyBasisProjector basis(settings.basis_settings());
+  const bool patches = settings.sky_basis == dl::SkyBasisMode::Patches ||
+                       (settings.sky_basis == dl::SkyBasisMode::Automatic && (!sky || !basis.sh_meets_target(*sky)));
+  const std::uint64_t key = apps::transfer_key(mesh, sensors, settings_text(o, patches));
   apps::TransferFile file;
   bool have = false;
   if (!o.out.empty()) {
@@ -227,46 +222,32 @@ int run(Options o) {
       note(o, loaded.message + "; recomputing");
     }
   }
-  const bool reflect = o.bounces > 0;
-  dl::SceneGeometry bounce_geometry = reflect || o.vertices ? dl::refine_geometry(geometry, o.max_edge_m) : geometry;
-  const dl::RayScene scene(bounce_geometry);
+  std::unique_ptr<dl::RayScene> scene;  // the refined scene (sun visibility and its interreflection)
   if (!have) {
-    // Direct light with `rays` per sensor (discontinuous through openings: many rays), interreflection
-    // with `bounce_rays` per vertex and sensor gather (smooth: many vertices, few rays each).
-    dl::TransferSettings ts;
-    ts.bands = o.bands;
-    ts.rays = o.rays;
-    ts.bounces = 0;
-    ts.seed = o.seed;
-    ts.threads = o.threads;
+    // The study's two-pass transfer: the direct light (SH rays, or the sky-patch quadrature), then the
+    // interreflection on the refined mesh (dl::compute_sensor_transfer).
+    dl::SensorTransferSettings ts = settings.transfer_settings(patches);
     ts.point_index_offset = begin;
-    const bool bounce_pass = reflect && scene.any_reflectance();
-    auto direct = dl::compute_transfer(scene, points, ts, [&](double f) { return bar.update((bounce_pass ? 0.3 : 1.0) * f); });
-    std::string summary = "direct: " + direct.stats.summary();
-    dl::TransferField total = direct.sensors;
-    dl::TransferField vertices;
-    if (bounce_pass || o.vertices) {
-      ts.rays = o.bounce_rays;
-      ts.bounces = o.bounces;
-      ts.seed = o.seed + 1;
-      ts.vertex_output = o.vertices;
-      const auto b = dl::compute_transfer(scene, points, ts, [&](double f) { return bar.update(0.3 + 0.7 * f); });
-      summary += "; bounces: " + b.stats.summary();
-      for (std::size_t k = 0; k < total.sky.size(); ++k) total.sky[k] += b.sensors.sky[k] - b.sensors_direct.sky[k];
-      for (std::size_t k = 0; k < total.ground.size(); ++k) total.ground[k] += b.sensors.ground[k] - b.sensors_direct.ground[k];
-      vertices = b.vertices;
-    }
+    ts.vertex_output = o.vertices;
+    auto t = dl::compute_sensor_transfer(geometry, points, ts, [&](double f) { return bar.update(f); });
     bar.finish();
+    const std::string summary = t.summary();
     note(o, summary);
+    scene = std::move(t.scene);
     file.key = key;
     file.shard_index = shard_index;
     file.shard_count = shard_count;
     file.point_offset = begin;
     file.total_points = sensors.size();
-    file.metadata = "daylight " + std::string(DAYLIGHT_VERSION) + " transfer " + o.frame.scene + "; " + settings_text(o) + "; " + summary;
-    file.fields.emplace_back("sensors", std::move(total));
-    file.fields.emplace_back("sensors_direct", std::move(direct.sensors));
-    if (o.vertices) file.fields.emplace_back("vertices", std::move(vertices));
+    file.metadata = "daylight " + std::string(DAYLIGHT_VERSION) + " transfer " + o.frame.scene + "; " +
+                    settings_text(o, patches) + "; " + summary;
+    file.fields.emplace_back("sensors", std::move(t.sensors));
+    file.fields.emplace_back("sensors_direct", std::move(t.sky.direct));
+    if (!t.sky.interreflected.sky.empty()) file.fields.emplace_back("sensors_interreflected", std::move(t.sky.interreflected));
+    if (o.vertices) file.fields.emplace_back("vertices", std::move(t.vertices));
+    if (!t.sky.direct_patches.empty()) file.patch_fields.emplace_back("sensors_direct_patches", std::move(t.sky.direct_patches));
+    if (!t.sky.interreflected_patches.empty())
+      file.patch_fields.emplace_back("sensors_interreflected_patches", std::move(t.sky.interreflected_patches));
     if (!o.out.empty()) {
       apps::write_transfer_file(o.out, file);
       note(o, "wrote " + o.out);
@@ -275,32 +256,50 @@ int run(Options o) {
   if (!illuminance) return 0;
 
   // ---- Illuminance by source ----------------------------------------------------------------------------
-  const dl::TransferField& total = file.field("sensors");
-  const dl::TransferField& direct = file.field("sensors_direct");
-  const dl::SkyProjector projector(o.bands);
-  std::vector<double> coefficients(static_cast<std::size_t>(o.bands * o.bands));
-  projector.project(*sky, coefficients);
+  dl::SensorSkyTransfer transfer;
+  transfer.direct = file.field("sensors_direct");
+  if (const auto* f = file.find_field("sensors_interreflected")) transfer.interreflected = *f;
+  if (const auto* f = file.find_patch_field("sensors_direct_patches")) transfer.direct_patches = *f;
+  if (const auto* f = file.find_patch_field("sensors_interreflected_patches")) transfer.interreflected_patches = *f;
+  const dl::SkyCoefficients coefficients = basis.project(*sky);
+  if (coefficients.basis == dl::SkyBasis::Patches && !transfer.has_patches())
+    throw dl::InvalidArgument("the transfer has no sky-patch coefficients but the sky needs them (recompute without --sky-basis sh)");
+  const bool reflect = settings.bounces > 0 && geometry_reflects(geometry);
+  if (!scene) scene = std::make_unique<dl::RayScene>(reflect || o.vertices ? dl::refine_geometry(geometry, settings.max_edge_m) : geometry);
   const std::size_t n = points.size();
   std::vector<double> sun_direct(n, 0.0), sun_ir(n, 0.0);
   if (sky->has_sun()) {
     dl::SunSettings ss;
-    ss.disc_samples = o.sun_disc_samples;
-    ss.threads = o.threads;
+    ss.disc_samples = settings.sun_disc_samples;
+    ss.threads = settings.threads;
     std::vector<double> vis(n);
     const dl::Vec3 s = sky->sun_direction();
-    dl::sun_visibility(scene, points, s, sky->sun_angular_radius_rad(), ss, vis);
+    dl::sun_visibility(*scene, points, s, sky->sun_angular_radius_rad(), ss, vis);
     for (std::size_t i = 0; i < n; ++i)
       sun_direct[i] = dl::direct_sun_illuminance_lx(vis[i], sky->sun_normal_illuminance_lx(), glm::dot(points[i].normal, s));
-    if (reflect && scene.any_reflectance()) {
-      const dl::SunBounceGather gather(scene, points, o.sun_bounce_rays, o.seed + 7, o.threads, o.bounces);
+    if (reflect) {
+      const dl::SunBounceGather gather(*scene, points, settings.sun_bounce_rays, settings.seed + 7, settings.threads,
+                                       settings.bounces, settings.bounce_rays);
       gather.evaluate(s, sky->sun_normal_illuminance_lx(), sky->sun_angular_radius_rad(), ss, sun_ir);
     }
   }
   std::vector<dl::IlluminanceParts> parts(n);
-  for (std::size_t i = 0; i < n; ++i)
-    parts[i] = dl::illuminance_parts(direct, total, i, coefficients, sky->ground_luminance_cd_m2(), sun_direct[i], sun_ir[i]);
-  header << "# transfer: " << o.bands << " bands, " << o.rays << " direct rays, " << o.bounces << " bounces × "
-         << o.bounce_rays << " rays, max edge " << o.max_edge_m << " m\n";
+  for (std::size_t i = 0; i < n; ++i) parts[i] = dl::illuminance_parts(transfer, i, coefficients, sun_direct[i], sun_ir[i]);
+  header << "# transfer: " << settings_text(o, patches) << "\n";
+  header.precision(4);
+  const double dv = coefficients.diffuse_horizontal_lx;
+  header << "# sky representation: "
+         << (coefficients.basis == dl::SkyBasis::Patches
+                 ? "sky patches (Reinhart MF " + std::to_string(settings.sky_patches) + " direct, quadrature depth " +
+                       std::to_string(settings.sky_patch_depth) + "; MF " + std::to_string(settings.bounce_sky_patches) +
+                       " interreflected)"
+                 : "SH, " + std::to_string(settings.bands) + " bands")
+         << "; sky error bounds on any sensor's direct sky light: SH " << coefficients.sh_error_bound_lx << " lx ("
+         << (dv > 0.0 ? 100.0 * coefficients.sh_error_bound_lx / dv : 0.0) << " % of Dv)";
+  if (coefficients.basis == dl::SkyBasis::Patches)
+    header << ", patches " << coefficients.patch_error_bound_lx << " lx ("
+           << (dv > 0.0 ? 100.0 * coefficients.patch_error_bound_lx / dv : 0.0) << " % of Dv)";
+  header << "\n";
   if (o.csv.empty()) write_csv(std::cout, o, sensors, begin, parts, nullptr, header.str(), up, north_rad);
   else apps::write_file_atomically(o.csv, [&](std::ostream& out) { write_csv(out, o, sensors, begin, parts, nullptr, header.str(), up, north_rad); });
   return 0;
@@ -310,22 +309,14 @@ apps::CommandRun setup_transfer(CLI::App& app) {
   auto o = std::make_shared<Options>();
   o->frame.add_to(app);
   o->sensors.add_to(app);
-  app.add_option("--bands", o->bands, "SH bands n of the transfer (n² coefficients) [1, 16]")->capture_default_str();
-  app.add_option("--rays", o->rays, "Rays per sensor for the direct sky and ground light [1, 1048576]")->capture_default_str();
-  app.add_option("--bounce-rays", o->bounce_rays, "Rays per vertex and sensor gather of the interreflection [1, 1048576]")->capture_default_str();
-  app.add_option("--bounces", o->bounces, "Interreflection bounces [0, 64]")->capture_default_str();
-  app.add_option("--max-edge", o->max_edge_m, "Bounce mesh refinement: longest triangle edge, m [0.01, 1e6]")->capture_default_str();
+  o->simulation.add_to(app);
   app.add_flag("--vertices", o->vertices, "Also store the (refined) mesh vertices' transfer, for the renderer");
-  app.add_option("--seed", o->seed, "Random seed of the ray directions")->capture_default_str();
-  app.add_option("--threads", o->threads, "Worker threads (0 = all cores) [0, 4096]; results do not depend on it")->capture_default_str();
   app.add_option("--shard", o->shard, "Compute only shard I of N of the sensors (I/N, 1 ≤ I ≤ N); then `daylight transfer merge`");
   app.add_option("--out", o->out, "Transfer file (.dltransfer): reused when valid, recomputed when stale or corrupt");
   app.add_option("--csv", o->csv, "Write the per-sensor illuminance CSV to this file instead of stdout");
   app.add_flag("--no-illuminance", o->no_illuminance, "Do not evaluate illuminance (transfer file only)");
   o->sky.add_to(app);
   o->sun.add_to(app);
-  app.add_option("--sun-disc-samples", o->sun_disc_samples, "Sun visibility rays over its disc [1, 4096]")->capture_default_str();
-  app.add_option("--sun-bounce-rays", o->sun_bounce_rays, "Gather rays per sensor and vertex for the sun's interreflection [1, 1048576]")->capture_default_str();
   app.add_flag("--reference", o->reference, "Illuminance from the brute-force path tracer instead of the transfer");
   app.add_option("--paths", o->paths, "Reference paths per sensor [1, 1e8]")->capture_default_str();
   app.add_option("--reference-bounces", o->reference_bounces, "Reflections per reference path [0, 1000]")->capture_default_str();

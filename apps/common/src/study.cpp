@@ -166,7 +166,7 @@ StudyResult run_study(const StudyInput& in, const std::function<bool(double)>& p
     if (sky.has_sun() && in.settings.bounces > 0 && scene.any_reflectance()) {
       if (!gather)
         gather = std::make_unique<dl::SunBounceGather>(scene, points, in.settings.sun_bounce_rays, in.settings.seed + 7,
-                                                       in.settings.threads);
+                                                       in.settings.threads, in.settings.bounces, in.settings.bounce_rays);
       gather->evaluate(s, sky.sun_normal_illuminance_lx(), sky.sun_angular_radius_rad(), sun_settings, sun_ir);
     }
     const auto te = std::chrono::steady_clock::now();

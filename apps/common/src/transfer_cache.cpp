@@ -47,6 +47,18 @@ void write_payload(PayloadWriter& w, const TransferFile& f) {
     w.raw(field.sky.data(), field.sky.size() * sizeof(double));
     w.raw(field.ground.data(), field.ground.size() * sizeof(double));
   }
+  w.value(static_cast<std::uint32_t>(f.patch_fields.size()));
+  for (const auto& [name, field] : f.patch_fields) {
+    if (!field.consistent()) throw dl::InvalidArgument("sky-patch field '" + name + "' is inconsistent");
+    w.text(name);
+    w.value(static_cast<std::int32_t>(field.subdivision));
+    w.value(static_cast<std::int32_t>(field.group));
+    w.value(static_cast<std::uint64_t>(field.points));
+    w.value(static_cast<std::uint64_t>(field.value.size()));
+    if (field.points > 0) w.raw(field.offsets.data(), field.offsets.size() * sizeof(std::uint64_t));
+    w.raw(field.patch.data(), field.patch.size() * sizeof(std::uint32_t));
+    w.raw(field.value.data(), field.value.size() * sizeof(double));
+  }
 }
 
 struct Reader {
@@ -137,6 +149,18 @@ const dl::TransferField& TransferFile::field(const std::string& name) const {
     names += n;
   }
   throw dl::InvalidArgument("transfer file has no field '" + name + "' (fields: " + names + ")");
+}
+
+const dl::TransferField* TransferFile::find_field(const std::string& name) const {
+  for (const auto& [n, f] : fields)
+    if (n == name) return &f;
+  return nullptr;
+}
+
+const dl::PatchField* TransferFile::find_patch_field(const std::string& name) const {
+  for (const auto& [n, f] : patch_fields)
+    if (n == name) return &f;
+  return nullptr;
 }
 
 void write_transfer_file(const std::filesystem::path& path, const TransferFile& f) {
@@ -269,6 +293,27 @@ TransferLoad read_transfer_stream(std::istream& in, std::uint64_t size, const st
     rd.raw(field.ground.data(), points * 8);
     f.fields.emplace_back(std::move(name), std::move(field));
   }
+  const auto patch_count = rd.value<std::uint32_t>();
+  for (std::uint32_t i = 0; rd.ok && i < patch_count; ++i) {
+    std::string name = rd.text();
+    dl::PatchField field;
+    field.subdivision = rd.value<std::int32_t>();
+    field.group = rd.value<std::int32_t>();
+    field.points = rd.value<std::uint64_t>();
+    const auto stored = rd.value<std::uint64_t>();
+    if (!rd.ok) return corrupt("bad sky-patch field header");
+    if (field.points >= rd.remaining / 8 || stored > rd.remaining / 12) return corrupt("sky-patch field larger than the file");
+    if (field.points > 0) {
+      field.offsets.resize(field.points + 1);
+      rd.raw(field.offsets.data(), field.offsets.size() * sizeof(std::uint64_t));
+    }
+    field.patch.resize(stored);
+    field.value.resize(stored);
+    rd.raw(field.patch.data(), stored * sizeof(std::uint32_t));
+    rd.raw(field.value.data(), stored * sizeof(double));
+    if (!rd.ok || !field.consistent()) return corrupt("sky-patch field '" + name + "' is inconsistent");
+    f.patch_fields.emplace_back(std::move(name), std::move(field));
+  }
   if (!rd.ok || rd.remaining != 0) return corrupt("payload does not match its header");
   if (rd.sum.value() != checksum) return corrupt("checksum mismatch");
   r.status = CacheStatus::Valid;
@@ -309,6 +354,17 @@ TransferFile merge_transfer_shards(const std::vector<TransferFile>& shards) {
       if (it == out.fields.end()) {
         if (i != 0) throw dl::InvalidArgument("merge: field '" + name + "' appears only from shard " + std::to_string(i + 1));
         out.fields.emplace_back(name, field);
+      } else {
+        dl::append_points(it->second, field);
+      }
+    }
+    for (const auto& [name, field] : s.patch_fields) {
+      const std::string& field_name = name;
+      auto it = std::find_if(out.patch_fields.begin(), out.patch_fields.end(),
+                             [&](const auto& p) { return p.first == field_name; });
+      if (it == out.patch_fields.end()) {
+        if (i != 0) throw dl::InvalidArgument("merge: sky-patch field '" + name + "' appears only from shard " + std::to_string(i + 1));
+        out.patch_fields.emplace_back(name, field);
       } else {
         dl::append_points(it->second, field);
       }

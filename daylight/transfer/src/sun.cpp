@@ -127,9 +127,25 @@ double interpolate(const RayScene::Impl& impl, const std::vector<double>& f, std
 }  // namespace
 
 SunBounceGather::SunBounceGather(const RayScene& scene, std::span<const SamplePoint> points, int rays,
-                                 std::uint64_t seed, int threads, int bounces)
-    : m_scene(&scene), m_rays(rays), m_bounces(bounces) {
+                                 std::uint64_t seed, int threads, int bounces, int vertex_rays)
+    : m_scene(&scene), m_rays(rays), m_vertex_rays(vertex_rays == 0 ? rays : vertex_rays), m_bounces(bounces) {
   require_in_range("sun-bounce rays per point", rays, 1, 1 << 20);
+  require_in_range("sun-bounce rays per vertex", m_vertex_rays, 1, 1 << 20);
+  {
+    // Vertex normals for the culling test (area-weighted face normals: the file's may point either way).
+    const auto& g = scene.impl().geometry;
+    m_cull_normal.assign(g.positions.size(), Vec3(0.0));
+    for (std::size_t t = 0; t < g.triangles.size(); ++t) {
+      const auto& tri = g.triangles[t];
+      const Vec3 a = glm::cross(g.positions[tri[1]] - g.positions[tri[0]], g.positions[tri[2]] - g.positions[tri[0]]);
+      for (auto v : tri) m_cull_normal[v] += a;
+    }
+    for (Vec3& n : m_cull_normal) {
+      const double l = glm::length(n);
+      n = l > 0.0 ? n / l : Vec3{0.0, 0.0, 1.0};
+    }
+    m_cull_eps = scene.ray_epsilon_m();
+  }
   require_in_range("sun bounces", bounces, 0, 64);
   const RayScene::Impl& impl = scene.impl();
   const double eps = scene.ray_epsilon_m();
@@ -162,10 +178,10 @@ SunBounceGather::SunBounceGather(const RayScene& scene, std::span<const SamplePo
       }
     });
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, per_vertex.size(), 16), [&](const tbb::blocked_range<std::size_t>& r) {
-      std::vector<Vec3> dirs(static_cast<std::size_t>(rays));
+      std::vector<Vec3> dirs(static_cast<std::size_t>(m_vertex_rays));
       std::vector<RTCRayHit> hits;
       for (std::size_t v = r.begin(); v != r.end(); ++v)
-        gather_hits(impl, m_vertex_origin[v], m_vertex_normal[v], rays, point_seed(seed, kStreamSunGather + 16, v), dirs,
+        gather_hits(impl, m_vertex_origin[v], m_vertex_normal[v], m_vertex_rays, point_seed(seed, kStreamSunGather + 16, v), dirs,
                     hits, [&](std::uint32_t tri, float u, float w) { per_vertex[v].push_back(VertexHit{tri, u, w}); });
     });
   });
@@ -192,9 +208,44 @@ void SunBounceGather::evaluate(const Vec3& s, double E_vn_lx, double radius_rad,
   const double cos_r = std::cos(radius_rad);
   const std::size_t nv = m_vertex_origin.size();
   std::vector<double> e_direct(nv, 0.0), e_ind(nv, 0.0), e_prev(nv, 0.0), e_next(nv, 0.0);
-  const double inv_n = 1.0 / m_rays;
+  const double inv_n = 1.0 / m_rays, inv_nv = 1.0 / m_vertex_rays;
   const auto& g = impl.geometry;
   tbb::task_arena arena(resolve_threads(settings.threads));
+  // Which triangles can be sunlit this frame: those within two rings of a mesh vertex that sees the sun
+  // (one ray per vertex, disc centre). Stored hits on the others get no shadow ray (E_d = 0): exact unless a
+  // sun spot is smaller than the two rings of triangles around it and touches no vertex (a very small
+  // opening; then its light is missed beyond the first bounce... and in it), documented in transfer.hpp.
+  std::vector<std::uint8_t> maybe_lit;
+  if (settings.cull_unlit_triangles) {
+    std::vector<std::uint8_t> lit(g.positions.size(), 0);
+    arena.execute([&] {
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, g.positions.size(), 256), [&](const tbb::blocked_range<std::size_t>& r) {
+        std::vector<RTCRay> rays;
+        std::uint64_t traced = 0;
+        for (std::size_t v = r.begin(); v != r.end(); ++v) {
+          const Vec3& n = m_cull_normal[v];
+          // Both sides: a vertex on a thin wall may face away from the sun with the sunlit side behind it.
+          for (double side : {1.0, -1.0})
+            if (!lit[v] && disc_visibility(impl, g.positions[v] + side * m_cull_eps * n, s, b1, b2, cos_r, 1, rays, traced) > 0.0)
+              lit[v] = 1;
+        }
+      });
+    });
+    maybe_lit.assign(g.triangles.size(), 0);
+    std::vector<std::uint8_t> ring(g.positions.size(), 0);
+    for (int pass = 0; pass < 2; ++pass) {
+      for (std::size_t t = 0; t < g.triangles.size(); ++t) {
+        const auto& tri = g.triangles[t];
+        if (lit[tri[0]] || lit[tri[1]] || lit[tri[2]]) maybe_lit[t] = 1;
+      }
+      if (pass == 1) break;
+      for (std::size_t t = 0; t < g.triangles.size(); ++t)
+        if (maybe_lit[t])
+          for (auto v : g.triangles[t]) ring[v] = 1;
+      for (std::size_t v = 0; v < ring.size(); ++v) lit[v] = lit[v] | ring[v];
+    }
+  }
+  auto may_be_lit = [&](std::uint32_t tri) { return maybe_lit.empty() || maybe_lit[tri] != 0; };
   arena.execute([&] {
     if (m_bounces >= 2) {
       // E_1 at the vertices.
@@ -226,13 +277,13 @@ void SunBounceGather::evaluate(const Vec3& s, double E_vn_lx, double radius_rad,
             }
             const Vec3 fn = impl.face_normal[h.triangle];
             const double c = glm::dot(fn, s);
-            if (c <= 0.0) continue;
+            if (c <= 0.0 || !may_be_lit(h.triangle)) continue;
             const auto& t = g.triangles[h.triangle];
             const double u = h.u, w = h.v;
             const Vec3 x = (1.0 - u - w) * g.positions[t[0]] + u * g.positions[t[1]] + w * g.positions[t[2]];
             sum += rho * E_vn_lx * c * disc_visibility(impl, x + eps * fn, s, b1, b2, cos_r, settings.disc_samples, rays, traced);
           }
-          e_prev[v] = sum * inv_n;
+          e_prev[v] = sum * inv_nv;
           e_ind[v] = e_prev[v];
         }
       });
@@ -244,7 +295,7 @@ void SunBounceGather::evaluate(const Vec3& s, double E_vn_lx, double radius_rad,
               const VertexHit& h = m_vertex_hits[k];
               sum += g.triangle_reflectance[h.triangle] * interpolate(impl, e_prev, h.triangle, h.u, h.v);
             }
-            e_next[v] = sum * inv_n;
+            e_next[v] = sum * inv_nv;
           }
         });
         for (std::size_t v = 0; v < nv; ++v) e_ind[v] += e_next[v];
@@ -260,7 +311,7 @@ void SunBounceGather::evaluate(const Vec3& s, double E_vn_lx, double radius_rad,
           const Hit& h = m_hits[k];
           const double c = glm::dot(h.normal, s);
           double e = m_bounces >= 2 ? interpolate(impl, e_ind, h.triangle, h.u, h.v) : 0.0;
-          if (c > 0.0)
+          if (c > 0.0 && may_be_lit(h.triangle))
             e += E_vn_lx * c * disc_visibility(impl, h.origin, s, b1, b2, cos_r, settings.disc_samples, rays, traced);
           sum += h.reflectance * e;
         }

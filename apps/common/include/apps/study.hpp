@@ -34,7 +34,8 @@ struct StudySettings {
   int bounces = 8;            ///< interreflection bounces, [0, 16]
   double max_edge_m = 0.5;    ///< bounce mesh: triangles refined to this longest edge [m], (0, 100]
   int sun_disc_samples = 1;   ///< visibility rays over the sun's disc (penumbra), [1, 256]
-  int sun_bounce_rays = 256;  ///< gather rays per sensor for the sun's interreflected part, [16, 65536]
+  int sun_bounce_rays = 4096; ///< gather rays per sensor for the sun's interreflected part, [16, 65536]; low suns need
+                              ///< many (sidelit room, sun 15°: 256 rays 5.0 % mean error, 4096 rays 1.2 %)
   int threads = 0;            ///< 0 = all hardware threads
   std::uint64_t seed = 1;
   /// The sky basis of the numbers (dl::SkyBasisMode, sky_basis.hpp): auto = SH where its error bound is

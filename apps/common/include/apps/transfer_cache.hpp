@@ -9,7 +9,9 @@
 // count · u64 point offset · u64 total points · u64 payload bytes · u64 payload checksum (FNV-1a 64
 // [Fowler–Noll–Vo, draft-eastlake-fnv-17]) · payload: u32 metadata length, metadata (UTF-8 text),
 // u32 field count, per field: u32 name length, name, i32 bands, u64 points, f64 sky[points × bands²],
-// f64 ground[points].
+// f64 ground[points]; then (version 2) u32 sky-patch field count, per field: u32 name length, name,
+// i32 subdivision, i32 group, u64 points, u64 stored, u64 offsets[points + 1], u32 patch[stored],
+// f64 value[stored] (dl::PatchField). A version-1 file (SH only) is stale: recomputed, never trusted.
 
 #include <cstdint>
 #include <filesystem>
@@ -25,7 +27,7 @@
 
 namespace apps {
 
-inline constexpr std::uint32_t kTransferFileVersion = 1;
+inline constexpr std::uint32_t kTransferFileVersion = 2;
 
 /// 64-bit FNV-1a, incremental.
 class Fnv1a64 {
@@ -52,9 +54,14 @@ struct TransferFile {
   std::uint64_t total_points = 0;  ///< sensors of the whole set
   std::string metadata;            ///< free text (settings, statistics, command line)
   std::vector<std::pair<std::string, dl::TransferField>> fields;  ///< e.g. "sensors", "sensors_direct", "vertices"
+  /// Sky-patch fields, e.g. "sensors_direct_patches", "sensors_interreflected_patches" (may be none).
+  std::vector<std::pair<std::string, dl::PatchField>> patch_fields;
 
   /// The field of that name; throws dl::InvalidArgument naming the file's fields when absent.
   const dl::TransferField& field(const std::string& name) const;
+  /// The SH field or sky-patch field of that name, or nullptr.
+  const dl::TransferField* find_field(const std::string& name) const;
+  const dl::PatchField* find_patch_field(const std::string& name) const;
 };
 
 /// Writes atomically (temporary name + rename). Throws std::runtime_error on I/O failure.

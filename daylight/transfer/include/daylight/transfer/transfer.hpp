@@ -235,6 +235,11 @@ struct SunSettings {
   /// SunBounceGather: direct sun at the vertices' stored hits by a shadow ray each (exact second bounce;
   /// vertices × rays shadow rays per frame) instead of interpolating vertex visibility (vertices rays).
   bool exact_vertex_hits = true;
+  /// SunBounceGather: no shadow ray for stored hits on triangles more than two rings of triangles away
+  /// from every mesh vertex that sees the sun (one ray per vertex and frame decides; both sides of each
+  /// vertex). Exact unless a sun spot is so small that it touches no vertex and no triangle within two
+  /// rings of one (on the 0.5 m bounce mesh: spots under ~0.5 m), whose reflected light is then missed.
+  bool cull_unlit_triangles = true;
 };
 
 /// Fraction of the sun's disc (centre unit_sun_direction, angular radius [rad], [0, 0.1]) visible from
@@ -244,8 +249,10 @@ void sun_visibility(const RayScene& scene, std::span<const SamplePoint> points, 
                     double sun_angular_radius_rad, const SunSettings& settings, std::span<double> visibility_out);
 
 /// The sun's interreflected illuminance (method measured in references/transfer_accuracy.md).
-/// Precomputation: `rays` cosine-distributed rays per point and per mesh vertex find the surfaces they see
-/// (stored per hit: triangle, barycentrics, and for the points the hit position and face normal).
+/// Precomputation: `rays` cosine-distributed rays per point and `vertex_rays` per mesh vertex find the
+/// surfaces they see (stored per hit: triangle, barycentrics, and for the points the hit position and face
+/// normal). The points' first bounce, with its sharp sun patches, needs many rays; the vertices' passes
+/// carry the smoother later bounces.
 /// Per sun direction s (every frame), with E_d(x) = V_sun(x) E_vn max(n_x·s, 0) the direct sun:
 ///   1. once-reflected sun at the vertices E_1(v) = (1/N) Σ_hits ρ_h E_d(h) — a shadow ray per stored hit
 ///      (SunSettings::exact_vertex_hits, default) or E_d interpolated from the vertices' own visibility;
@@ -254,12 +261,14 @@ void sun_visibility(const RayScene& scene, std::span<const SamplePoint> points, 
 ///   3. at each point E_sun,ir = (1/N) Σ_hits ρ_h [E_d(h) + E_ind(h)] — the first bounce with an exact
 ///      shadow ray per stored hit (sharp sun patches), later bounces from the vertices.
 /// (Cosine-weighted estimator of E = ∫ L cos dω with the hit's radiance L = ρ E/π.) Cost per frame:
-/// vertices + stored point hits shadow rays, and (k − 1) × stored vertex hits multiply-adds.
+/// stored point hits + stored vertex hits shadow rays (exact_vertex_hits) or + vertices, and (k − 2) ×
+/// stored vertex hits multiply-adds.
 /// Memory: 12 bytes per stored vertex hit, 64 per point hit. bounces = 0 gives 0.
 class SunBounceGather {
  public:
+  /// rays, vertex_rays in [1, 1 048 576]; vertex_rays = 0 means the same as rays.
   SunBounceGather(const RayScene& scene, std::span<const SamplePoint> points, int rays, std::uint64_t seed = 7,
-                  int threads = 0, int bounces = 8);
+                  int threads = 0, int bounces = 8, int vertex_rays = 0);
   std::size_t points() const { return m_offsets.empty() ? 0 : m_offsets.size() - 1; }
   std::size_t stored_hits() const { return m_hits.size() + m_vertex_hits.size(); }
   int bounces() const { return m_bounces; }
@@ -281,12 +290,15 @@ class SunBounceGather {
   };
   const RayScene* m_scene;
   int m_rays;
+  int m_vertex_rays;
   int m_bounces;
   std::vector<std::size_t> m_offsets;
   std::vector<Hit> m_hits;
   std::vector<Vec3> m_vertex_origin, m_vertex_normal;
   std::vector<std::size_t> m_vertex_offsets;
   std::vector<VertexHit> m_vertex_hits;
+  std::vector<Vec3> m_cull_normal;  // per scene vertex, area-weighted (culling test)
+  double m_cull_eps = 0.0;
 };
 
 // ---- Brute-force reference (no SH) --------------------------------------------------------------------

@@ -1,0 +1,28 @@
+#pragma once
+// The simulation options every program that computes a sensor transfer shares (`daylight study`,
+// `daylight transfer`): the same option means the same thing with the same default everywhere. The values
+// live in apps::StudySettings (study.hpp), whose defaults are the measured recommendations.
+
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "apps/study.hpp"
+
+namespace apps {
+
+struct SimulationOptions {
+  StudySettings settings;
+  std::string sky_basis = "auto";  ///< auto | sh | patches (dl::parse_sky_basis_mode)
+
+  /// --bands, --rays, --bounce-rays, --bounces, --max-edge, --sun-disc-samples, --sun-bounce-rays,
+  /// --sky-basis, --sky-patches, --sky-patch-depth, --sky-patch-rays, --bounce-sky-patches,
+  /// --sh-error-target, --threads, --seed.
+  void add_to(CLI::App& app);
+  /// The settings with the parsed sky basis, validated (dl::InvalidArgument naming option and range).
+  StudySettings resolve() const;
+  /// One line of every setting that changes a transfer (cache keys, file headers).
+  std::string transfer_text(bool patches) const;
+};
+
+}  // namespace apps
