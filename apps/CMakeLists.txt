@@ -1,7 +1,7 @@
 # apps::common — shared CLI, CSV, file (atomic writes), mesh and image I/O for the programs.
 daylight_add_library(apps_common apps::common "${CMAKE_CURRENT_SOURCE_DIR}/common/src" "${CMAKE_CURRENT_SOURCE_DIR}/common/include")
 daylight_link(apps_common
-  PUBLIC daylight::core daylight::transfer render::tone CLI11::CLI11 nlohmann_json::nlohmann_json
+  PUBLIC daylight::core daylight::transfer daylight::pipeline render::tone CLI11::CLI11 nlohmann_json::nlohmann_json
   PRIVATE OpenEXR::OpenEXR Imath::Imath tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF Stb::Stb)
 
 # The `daylight` program: one subcommand per apps/daylight/cmd_*.cpp (each registers itself).

@@ -6,3 +6,4 @@ daylight_link(daylight_core PUBLIC GeographicLib::GeographicLib glm::glm)
 target_compile_definitions(daylight_core PUBLIC DAYLIGHT_VERSION="${PROJECT_VERSION}")
 
 add_subdirectory(transfer)
+add_subdirectory(pipeline)

@@ -1,6 +1,6 @@
 # Tests by purpose (STYLE.md): the folder gives the CTest label; a file named *_slow_test.cpp also gets
 # `slow`, one named *_gl_test.cpp gets `gl` and is built only with DAYLIGHT_BUILD_GL.
-set(DAYLIGHT_TEST_LIBS daylight::core daylight::transfer render::tone apps::common)
+set(DAYLIGHT_TEST_LIBS daylight::core daylight::transfer daylight::pipeline render::tone apps::common)
 
 foreach(kind unit validation regression cli)
   file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${kind}/*_test.cpp")

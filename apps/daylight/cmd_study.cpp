@@ -21,6 +21,7 @@
 #include "apps/sensor_options.hpp"
 #include "apps/sky_options.hpp"
 #include "apps/study.hpp"
+#include "apps/study_options.hpp"
 #include "daylight/error.hpp"
 #include "daylight/sky.hpp"
 #include "daylight/study_metrics.hpp"
@@ -398,31 +399,7 @@ apps::CommandRun setup_study(CLI::App& app) {
   app.add_option("--step", o->step, "Step of the series: 15min, 1h, 1d, ...")->capture_default_str();
   o->sun.add_to(app, /*with_time=*/false, /*with_angles=*/false);
   o->sky.add_to(app, "cie-overcast");
-  app.add_option("--bands", o->settings.bands, "SH bands of sky and transfer [1, 16]")->capture_default_str();
-  app.add_option("--rays", o->settings.rays, "Rays per sensor for the direct sky and ground light [16, 1048576]")->capture_default_str();
-  app.add_option("--bounce-rays", o->settings.bounce_rays, "Rays per bounce-mesh vertex and sensor gather [16, 1048576]")->capture_default_str();
-  app.add_option("--bounces", o->settings.bounces, "Interreflection bounces [0, 16]")->capture_default_str();
-  app.add_option("--max-edge", o->settings.max_edge_m, "Bounce mesh refinement: longest triangle edge, m [0.001, 100]")->capture_default_str();
-  app.add_option("--sun-disc-samples", o->settings.sun_disc_samples, "Visibility rays over the sun's disc [1, 256]")->capture_default_str();
-  app.add_option("--sun-bounce-rays", o->settings.sun_bounce_rays, "Gather rays per sensor for the sun's interreflection [16, 65536]")->capture_default_str();
-  app.add_option("--sky-basis", o->sky_basis,
-                 "Sky representation of the numbers: auto (SH where exact within --sh-error-target, else sky patches), sh, patches")
-      ->capture_default_str();
-  app.add_option("--sky-patches", o->settings.sky_patches,
-                 "Reinhart subdivision MF of the direct light's sky patches (MF 4 = 2305 patches) [1, 32]")->capture_default_str();
-  app.add_option("--sky-patch-depth", o->settings.sky_patch_depth,
-                 "Refinement levels of the sky-patch quadrature where visibility changes (cells of 1/2^depth of a patch) [1, 10]")
-      ->capture_default_str();
-  app.add_option("--sky-patch-rays", o->settings.sky_patch_rays,
-                 "With sky patches: rays per sensor that detect slivers of sky for the patch quadrature (instead of --rays) [16, 1048576]")
-      ->capture_default_str();
-  app.add_option("--bounce-sky-patches", o->settings.bounce_sky_patches,
-                 "Reinhart subdivision MF of the interreflected light's sky patches, 0 = SH [0, 32]")->capture_default_str();
-  app.add_option("--sh-error-target", o->settings.sh_error_target,
-                 "auto basis: SH is used where its error bound is at most this fraction of the horizontal sky illuminance [0, 1]")
-      ->capture_default_str();
-  app.add_option("--threads", o->settings.threads, "Worker threads (0 = all cores); results do not depend on it")->capture_default_str();
-  app.add_option("--seed", o->settings.seed, "Random seed of the ray directions")->capture_default_str();
+  apps::add_study_settings_options(app, o->settings, o->sky_basis);
   app.add_option("--df-thresholds", o->df_thresholds_pct, "Daylight factors (%) whose area fractions are reported")->delimiter(',')->capture_default_str();
   app.add_option("--lux-thresholds", o->lux_thresholds, "Illuminances (lx) whose area fractions are reported")->delimiter(',')->capture_default_str();
   app.add_option("--median-diffuse-illuminance", o->median_diffuse_lx,

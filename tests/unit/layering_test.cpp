@@ -58,3 +58,24 @@ TEST(Layering, DetectorFindsAForbiddenInclude) {
   fs::remove_all(dir);
   EXPECT_EQ(found.size(), 1u);
 }
+
+TEST(Layering, PipelineDoesNoFileIoAndHasNoCli) {
+  // daylight::pipeline (DESIGN.md §2, issue 12 item 5): library types in, library types out; the programs
+  // read and write files, a scripting binding calls the same code.
+  static const std::regex kIo(R"(^\s*#\s*include\s*[<"](fstream|filesystem|cstdio|CLI/|nlohmann/|apps/))");
+  const fs::path root = fs::path(DAYLIGHT_SOURCE_DIR) / "daylight" / "pipeline";
+  ASSERT_TRUE(fs::exists(root / "include/daylight/pipeline/study.hpp")) << root;
+  std::size_t files = 0;
+  for (const auto& e : fs::recursive_directory_iterator(root)) {
+    if (!e.is_regular_file() || (e.path().extension() != ".hpp" && e.path().extension() != ".cpp")) continue;
+    ++files;
+    std::ifstream in(e.path());
+    std::string line;
+    int n = 0;
+    while (std::getline(in, line)) {
+      ++n;
+      if (std::regex_search(line, kIo)) ADD_FAILURE() << e.path().string() << ":" << n << ": " << line;
+    }
+  }
+  EXPECT_GE(files, 2u);
+}

@@ -1,241 +1,68 @@
+// The programs' adapter of the study pipeline (study.hpp): ISO 8601 times and the shared sun options
+// → dl::run_study → the results with the times as given.
+
 #include "apps/study.hpp"
 
-#include <algorithm>
 #include <chrono>
-#include <cmath>
-#include <ctime>
-#include <optional>
 
 #include "daylight/error.hpp"
-#include "daylight/sky.hpp"
-#include "daylight/transfer/transfer.hpp"
-#include "daylight/transfer_data.hpp"
 
 namespace apps {
 
-namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-
-}  // namespace
-
-void StudySettings::validate() const {
-  dl::require_in_range("--bands", bands, 1, 16);
-  dl::require_in_range("--rays", rays, 16, 1 << 20);
-  dl::require_in_range("--bounce-rays", bounce_rays, 16, 1 << 20);
-  dl::require_in_range("--bounces", bounces, 0, 16);
-  dl::require_in_range("--max-edge", max_edge_m, 1e-3, 100.0, "m");
-  dl::require_in_range("--sun-disc-samples", sun_disc_samples, 1, 256);
-  dl::require_in_range("--sun-bounce-rays", sun_bounce_rays, 16, 65536);
-  dl::require_in_range("--threads", threads, 0, 1024);
-  dl::require_in_range("--sky-patches", sky_patches, 1, dl::SkyPatches::kMaxSubdivision);
-  dl::require_in_range("--sky-patch-depth", sky_patch_depth, 1, 10);
-  dl::require_in_range("--sky-patch-rays", sky_patch_rays, 16, 1 << 20);
-  dl::require_in_range("--bounce-sky-patches", bounce_sky_patches, 0, dl::SkyPatches::kMaxSubdivision);
-  dl::require_in_range("--sh-error-target", sh_error_target, 0.0, 1.0);
-}
-
-dl::SensorTransferSettings StudySettings::transfer_settings(bool patches) const {
-  dl::SensorTransferSettings ts;
-  ts.bands = bands;
-  ts.direct_rays = patches ? sky_patch_rays : rays;
-  ts.bounce_rays = bounce_rays;
-  ts.bounces = bounces;
-  ts.max_edge_m = max_edge_m;
-  ts.seed = seed;
-  ts.threads = threads;
-  ts.sky_patches = patches ? sky_patches : 0;
-  ts.sky_patch_depth = sky_patch_depth;
-  ts.bounce_sky_patches = patches ? bounce_sky_patches : 0;
-  return ts;
-}
-
-dl::SkyBasisSettings StudySettings::basis_settings() const {
-  dl::SkyBasisSettings b;
-  b.bands = bands;
-  b.direct_patches = sky_patches;
-  b.interreflected_patches = bounce_sky_patches;
-  b.mode = sky_basis;
-  b.sh_error_target = sh_error_target;
-  return b;
-}
-
-std::vector<double> time_weights_h(const std::vector<double>& jd_ut, double step_h) {
-  const std::size_t n = jd_ut.size();
-  std::vector<double> w(n, 0.0);
-  if (n < 2) return w;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (step_h > 0.0) {
-      w[i] = (i == 0 || i + 1 == n) ? 0.5 * step_h : step_h;
-    } else {
-      const double before = i > 0 ? (jd_ut[i] - jd_ut[i - 1]) * 24.0 : 0.0;
-      const double after = i + 1 < n ? (jd_ut[i + 1] - jd_ut[i]) * 24.0 : 0.0;
-      w[i] = 0.5 * (std::abs(before) + std::abs(after));
-    }
-  }
-  return w;
+std::vector<dl::SamplePoint> sample_points(const std::vector<Sensor>& sensors) {
+  std::vector<dl::SamplePoint> points(sensors.size());
+  for (std::size_t i = 0; i < sensors.size(); ++i) points[i] = {sensors[i].position, sensors[i].normal};
+  return points;
 }
 
 StudyResult run_study(const StudyInput& in, const std::function<bool(double)>& progress) {
-  const auto t_start = std::chrono::steady_clock::now();
-  const std::clock_t cpu_start = std::clock();
+  const auto t0 = std::chrono::steady_clock::now();
   in.settings.validate();
   if (in.sensors.empty()) throw dl::InvalidArgument("the study has no sensors");
   if (in.times.empty()) throw dl::InvalidArgument("the study has no times (give --time or --from/--to/--step)");
-  auto report = [&](double f) { return progress ? progress(std::clamp(f, 0.0, 1.0)) : true; };
+  dl::StudyInput li;
+  li.location = in.sun.location();
+  li.atmosphere = in.sun.atmosphere();
+  li.sun_algorithm = in.sun.sun_algorithm();
+  std::vector<int> offsets;
+  for (const auto& t : in.times) {
+    offsets.push_back(dl::parse_iso8601(t).utc_offset_min);
+    li.instants.push_back(in.sun.instant(t));
+  }
+  li.geometry = in.mesh.geometry();
+  li.points = sample_points(in.sensors);
+  li.sky = in.sky;
+  li.step_h = in.step_h;
+  li.settings = in.settings;
+  li.reference_paths = in.reference_paths;
+  li.reference_bounces = in.reference_bounces;
+  const double load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
+  dl::StudyResult lr = dl::run_study(li, progress);
   StudyResult r;
   r.sensors = in.sensors;
-  const std::size_t n = in.sensors.size();
-
-  // Suns and skies first: all input is validated before any ray is traced.
-  std::vector<double> jds;
-  for (const auto& t : in.times) {
+  r.times.reserve(lr.times.size());
+  for (std::size_t k = 0; k < lr.times.size(); ++k) {
     StudyTime st;
-    st.time_iso8601 = t;
-    const auto civil = dl::parse_iso8601(t);
-    st.sun = resolve_sun_at(in.sun, in.sun.instant(t), civil.utc_offset_min);
-    jds.push_back(st.sun.instant->jd_ut);
+    static_cast<dl::StudyTime&>(st) = std::move(lr.times[k]);
+    st.time_iso8601 = in.times[k];
+    const dl::SolarPosition& p = st.solar_position;
+    st.sun.angles = p.apparent();
+    st.sun.earth_sun_distance_au = p.earth_sun_distance_au;
+    st.sun.angular_radius_rad = p.angular_radius_rad;
+    st.sun.position = p;
+    st.sun.instant = st.instant;
+    st.sun.utc_offset_min = offsets[k];
     r.times.push_back(std::move(st));
   }
-  const auto weights = time_weights_h(jds, in.step_h);
-  for (std::size_t k = 0; k < r.times.size(); ++k) r.times[k].weight_h = weights[k];
-
-  // Long series: Dv/Lz tabulated once (dl::SkySeries, < 1e-6 relative) instead of integrated per time.
-  constexpr std::size_t kSeriesBreakEven = 181;  // the table's node count at its default 0.5° step
-  std::optional<dl::SkySeries> series;
-  if (r.times.size() > kSeriesBreakEven) series.emplace(in.sky);
-  auto sky_at = [&](const StudyTime& st) {
-    return series ? series->at(st.sun.angles, st.sun.earth_sun_distance_au, st.sun.angular_radius_rad)
-                  : dl::Sky(in.sky, st.sun.angles, st.sun.earth_sun_distance_au, st.sun.angular_radius_rad);
-  };
-  // Simulate only what the sky calls for: the sky-patch transfer only when some time's sky is not
-  // represented within the target by SH (a band-limited sky never needs it).
-  const dl::SkyBasisProjector basis(in.settings.basis_settings());
-  bool need_patches = in.settings.sky_basis == dl::SkyBasisMode::Patches;
-  if (in.settings.sky_basis == dl::SkyBasisMode::Automatic)
-    for (const auto& st : r.times)
-      if (!basis.sh_meets_target(sky_at(st))) {
-        need_patches = true;
-        break;
-      }
-  r.patch_transfer = need_patches;
-
-  // Transfer: direct light with `rays` per sensor, the bounces on the refined mesh (two passes, see
-  // dl::compute_sensor_transfer); the refined scene serves the sun as well.
-  auto t0 = std::chrono::steady_clock::now();
-  const dl::SceneGeometry geometry = in.mesh.geometry();
-  r.scene_triangles = geometry.triangles.size();
-  std::vector<dl::SamplePoint> points(n);
-  for (std::size_t i = 0; i < n; ++i) points[i] = {in.sensors[i].position, in.sensors[i].normal};
-  r.timings.load_wall_s = seconds_since(t0);
-
-  t0 = std::chrono::steady_clock::now();
-  const dl::SensorTransferSettings ts = in.settings.transfer_settings(need_patches);
-  const auto transfer = dl::compute_sensor_transfer(geometry, points, ts, [&](double f) { return report(0.9 * f); });
-  const dl::RayScene& scene = *transfer.scene;
-  r.bounce_triangles = scene.geometry().triangles.size();
-  r.transfer_summary = transfer.summary();
-  r.timings.transfer_wall_s = seconds_since(t0);
-
-  // The sun: geometric visibility whenever it is above the horizon (sun-exposure hours), its light only
-  // for sky models with a sun.
-  t0 = std::chrono::steady_clock::now();
-  const bool sky_has_sun_model = dl::sky_model_has_sun(in.sky.model, in.sky.cie_type);
-  std::unique_ptr<dl::SunBounceGather> gather;
-  dl::SunSettings sun_settings;
-  sun_settings.disc_samples = in.settings.sun_disc_samples;
-  sun_settings.threads = in.settings.threads;
-  std::vector<double> sun_ir(n, 0.0);
-  double evaluate_s = 0.0;
-  for (std::size_t k = 0; k < r.times.size(); ++k) {
-    auto& st = r.times[k];
-    const dl::Sky sky = sky_at(st);
-    st.zenith_luminance_cd_m2 = sky.zenith_luminance_cd_m2();
-    st.diffuse_horizontal_lx = sky.horizontal_sky_illuminance_lx();
-    st.sun_normal_lx = sky.sun_normal_illuminance_lx();
-    st.ground_luminance_cd_m2 = sky.ground_luminance_cd_m2();
-    const dl::Vec3 s = sky.sun_direction();
-    st.sun_visibility.assign(n, 0.0);
-    if (s.z > 0.0)
-      dl::sun_visibility(scene, points, s, sky.sun_angular_radius_rad(), sun_settings, st.sun_visibility);
-    std::fill(sun_ir.begin(), sun_ir.end(), 0.0);
-    if (sky.has_sun() && in.settings.bounces > 0 && scene.any_reflectance()) {
-      if (!gather)
-        gather = std::make_unique<dl::SunBounceGather>(scene, points, in.settings.sun_bounce_rays, in.settings.seed + 7,
-                                                       in.settings.threads);
-      gather->evaluate(s, sky.sun_normal_illuminance_lx(), sky.sun_angular_radius_rad(), sun_settings, sun_ir);
-    }
-    const auto te = std::chrono::steady_clock::now();
-    const dl::SkyCoefficients coefficients = basis.project(sky);
-    st.basis = coefficients.basis;
-    st.sh_error_bound_lx = coefficients.sh_error_bound_lx;
-    st.patch_error_bound_lx = coefficients.patch_error_bound_lx;
-    st.parts.resize(n);
-    const bool df = !sky_has_sun_model && st.diffuse_horizontal_lx > 0.0;
-    if (df) st.daylight_factor_pct.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      const double cos_i = glm::dot(in.sensors[i].normal, s);
-      const double direct_sun = sky.has_sun()
-                                    ? dl::direct_sun_illuminance_lx(st.sun_visibility[i], sky.sun_normal_illuminance_lx(), cos_i)
-                                    : 0.0;
-      st.parts[i] = dl::illuminance_parts(transfer.sky, i, coefficients, direct_sun, sun_ir[i]);
-      if (df) st.daylight_factor_pct[i] = 100.0 * st.parts[i].total_lx() / st.diffuse_horizontal_lx;
-    }
-    evaluate_s += seconds_since(te);
-    report(0.9 + 0.1 * static_cast<double>(k + 1) / static_cast<double>(r.times.size()));
-  }
-  r.timings.sun_wall_s = seconds_since(t0) - evaluate_s;
-  r.timings.evaluate_wall_s = evaluate_s;
-
-  r.sun_hours.assign(n, 0.0);
-  for (const auto& st : r.times)
-    for (std::size_t i = 0; i < n; ++i) r.sun_hours[i] += st.sun_visibility[i] * st.weight_h;
-  const bool any_df = std::any_of(r.times.begin(), r.times.end(),
-                                  [](const StudyTime& st) { return !st.daylight_factor_pct.empty(); });
-  if (any_df) {
-    std::vector<double> mean(n, 0.0);
-    std::size_t count = 0;
-    for (const auto& st : r.times) {
-      if (st.daylight_factor_pct.empty()) continue;
-      for (std::size_t i = 0; i < n; ++i) mean[i] += st.daylight_factor_pct[i];
-      ++count;
-    }
-    for (double& m : mean) m /= static_cast<double>(count);
-    r.mean_daylight_factor_pct = std::move(mean);
-  }
-  r.timings.total_wall_s = seconds_since(t_start);
-  r.timings.total_cpu_s = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
-
-  if (in.reference_paths > 0) {
-    // The yardstick: the same geometry (unrefined: the tracer needs no vertices), the Sky function itself.
-    dl::require_in_range("--reference-paths", in.reference_paths, 1, 100000000);
-    dl::require_in_range("--reference-bounces", in.reference_bounces, 0, 1000);
-    t0 = std::chrono::steady_clock::now();
-    const dl::RayScene ref_scene(in.mesh.geometry());
-    for (auto& st : r.times) {
-      const dl::Sky sky(in.sky, st.sun.angles, st.sun.earth_sun_distance_au, st.sun.angular_radius_rad);
-      dl::ReferenceSky rs;
-      rs.sky_luminance_cd_m2 = [&sky](const dl::Vec3& d) { return sky.luminance_cd_m2(d); };
-      rs.ground_luminance_cd_m2 = sky.ground_luminance_cd_m2();
-      rs.has_sun = sky.has_sun();
-      rs.sun_direction = sky.sun_direction();
-      rs.sun_E_vn_lx = sky.sun_normal_illuminance_lx();
-      rs.sun_angular_radius_rad = sky.sun_angular_radius_rad();
-      dl::ReferenceSettings set;
-      set.paths = in.reference_paths;
-      set.bounces = in.reference_bounces;
-      set.threads = in.settings.threads;
-      const auto ref = dl::reference_illuminance(ref_scene, points, rs, set);
-      st.reference_total_lx.resize(n);
-      for (std::size_t i = 0; i < n; ++i) st.reference_total_lx[i] = ref.parts[i].total_lx();
-      st.reference_standard_error_lx = ref.standard_error_lx;
-    }
-    r.timings.reference_wall_s = seconds_since(t0);
-  }
+  r.sun_hours = std::move(lr.sun_hours);
+  r.mean_daylight_factor_pct = std::move(lr.mean_daylight_factor_pct);
+  r.transfer_summary = std::move(lr.transfer_summary);
+  r.patch_transfer = lr.patch_transfer;
+  r.scene_triangles = lr.scene_triangles;
+  r.bounce_triangles = lr.bounce_triangles;
+  r.timings = lr.timings;
+  r.timings.load_wall_s = load_s;
   return r;
 }
 

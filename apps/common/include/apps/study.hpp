@@ -1,81 +1,36 @@
 #pragma once
-// The daylight study (the project's main job): a scene, a sensor grid, a place, one or more times and a
-// sky → per-sensor illuminance split by source, daylight factor under overcast skies, direct-sun
-// visibility and exposure hours, grid statistics, EN 17037's daylight-factor method, and a plan.
-//
-// Pipeline (DESIGN.md §4): transfer of the sensors once (Embree; sky SH + ground term, k bounces), then
-// per time: sun position → Sky → SH projection → E = π(Σ LᵢTᵢ + L_g T_g) + sun terms. The sun's direct
-// part is one visibility ray per sensor (or several over the disc), its interreflected part a one-bounce
-// gather (transfer.hpp); neither is computed when no time has a sun above the horizon, and the bounce
-// passes are skipped for zero reflectance (simulate only what the scene calls for).
+// The daylight study (the project's main job) for the programs: the library pipeline
+// (daylight/pipeline/study.hpp, dl::run_study: transfer → skies → illuminance → sun) fed from the
+// programs' types (a loaded Mesh, Sensors, the shared sun options with ISO 8601 times), its results
+// returned with the times as given and the resolved suns. `daylight study` and `daylight accuracy` call
+// this adapter; a scripting binding would call dl::run_study directly.
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "apps/scene_io.hpp"
 #include "apps/sensors.hpp"
 #include "apps/sky_options.hpp"
 #include "daylight/illuminance.hpp"
+#include "daylight/pipeline/study.hpp"
 #include "daylight/sky_basis.hpp"
 #include "daylight/study_metrics.hpp"
 #include "daylight/transfer/transfer.hpp"
 
 namespace apps {
 
-struct StudySettings {
-  int bands = 3;              ///< SH bands of sky and transfer, [1, 16]
-  int rays = 8192;            ///< rays per sensor for the direct sky and ground light, [16, 1 048 576]
-  int bounce_rays = 256;      ///< rays per bounce-mesh vertex and per sensor gather of the bounces, [16, 1 048 576]
-  int bounces = 8;            ///< interreflection bounces, [0, 16]
-  double max_edge_m = 0.5;    ///< bounce mesh: triangles refined to this longest edge [m], (0, 100]
-  int sun_disc_samples = 1;   ///< visibility rays over the sun's disc (penumbra), [1, 256]
-  int sun_bounce_rays = 256;  ///< gather rays per sensor for the sun's interreflected part, [16, 65536]
-  int threads = 0;            ///< 0 = all hardware threads
-  std::uint64_t seed = 1;
-  /// The sky basis of the numbers (dl::SkyBasisMode, sky_basis.hpp): auto = SH where its error bound is
-  /// within sh_error_target × D_v (band-limited skies), sky patches otherwise.
-  dl::SkyBasisMode sky_basis = dl::SkyBasisMode::Automatic;
-  int sky_patches = 4;         ///< Reinhart MF of the direct light's sky patches, [1, 32]
-  int sky_patch_depth = 4;     ///< refinement levels of the direct light's sky-patch quadrature, [1, 10]
-  /// With sky patches the direct light comes from the patch quadrature and `rays` is not used: this many
-  /// rays per sensor only detect slivers of sky the cells might miss, [16, 1 048 576].
-  int sky_patch_rays = 2048;
-  int bounce_sky_patches = 1;  ///< Reinhart MF of the interreflected light's sky patches, [0, 32]; 0 = SH
-  double sh_error_target = 1e-4;  ///< [0, 1], fraction of D_v
-  dl::SkyBasisSettings basis_settings() const;
-  /// The transfer of these settings, with the sky-patch coefficients when `patches` (the study's choice).
-  dl::SensorTransferSettings transfer_settings(bool patches) const;
-  void validate() const;
-};
+/// The study's settings live in the pipeline library (same fields, defaults and ranges).
+using StudySettings = dl::StudySettings;
+using StudyTimings = dl::StudyTimings;
 
-/// One evaluated time.
-struct StudyTime {
+/// One evaluated time: the library's (dl::StudyTime) with the time as given and its resolved sun.
+struct StudyTime : dl::StudyTime {
   std::string time_iso8601;      ///< as given/generated, with its UTC offset
   ResolvedSun sun;
-  double zenith_luminance_cd_m2 = 0.0;
-  double diffuse_horizontal_lx = 0.0;    ///< Dv, unobstructed horizontal sky illuminance
-  double sun_normal_lx = 0.0;            ///< E_vn (0 without a sun)
-  double ground_luminance_cd_m2 = 0.0;
-  double weight_h = 0.0;                 ///< hours this sample stands for (sun-exposure hours)
-  std::vector<dl::IlluminanceParts> parts;  ///< per sensor [lx]
-  std::vector<double> sun_visibility;       ///< per sensor, fraction of the disc seen, [0, 1]
-  std::vector<double> daylight_factor_pct;  ///< per sensor; empty unless the sky has no sun
-  dl::SkyBasis basis = dl::SkyBasis::SphericalHarmonics;  ///< the sky basis the numbers were computed in
-  double sh_error_bound_lx = 0.0;     ///< B_SH of the sky (sky_basis.hpp)
-  double patch_error_bound_lx = 0.0;  ///< B_P of the sky's fine patches (0 with SH)
-  std::vector<double> reference_total_lx;   ///< brute-force path-traced total per sensor (when asked)
-  std::vector<double> reference_standard_error_lx;
-};
-
-struct StudyTimings {
-  double load_wall_s = 0.0, transfer_wall_s = 0.0, sun_wall_s = 0.0, evaluate_wall_s = 0.0;
-  double total_wall_s = 0.0, total_cpu_s = 0.0;
-  double reference_wall_s = 0.0;  ///< the brute-force reference, not included in total_*
 };
 
 struct StudyResult {
@@ -101,11 +56,14 @@ struct StudyInput {
   int reference_bounces = 8;   ///< reflections per reference path
 };
 
-/// Runs the computation (no files). Progress in [0, 1] on `progress` (may be empty).
+/// Runs the computation (no files): dl::run_study on the mesh's geometry, the sensors and the instants
+/// of the times at the options' place. Progress in [0, 1] on `progress` (may be empty).
 StudyResult run_study(const StudyInput& input, const std::function<bool(double)>& progress = {});
 
-/// Weights (hours) of sample times: a regular series of step h gets h each (ends h/2, trapezoidal); an
-/// irregular list gets half the distance to each neighbour; a single time 0.
-std::vector<double> time_weights_h(const std::vector<double>& jd_ut, double step_h);
+/// dl::time_weights_h (the pipeline library).
+using dl::time_weights_h;
+
+/// The sample points of sensors (same position and normal).
+std::vector<dl::SamplePoint> sample_points(const std::vector<Sensor>& sensors);
 
 }  // namespace apps

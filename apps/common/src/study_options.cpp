@@ -1,0 +1,33 @@
+#include "apps/study_options.hpp"
+
+namespace apps {
+
+void add_study_settings_options(CLI::App& app, dl::StudySettings& s, std::string& sky_basis) {
+  app.add_option("--bands", s.bands, "SH bands of sky and transfer [1, 16]")->capture_default_str();
+  app.add_option("--rays", s.rays, "Rays per sensor for the direct sky and ground light [16, 1048576]")->capture_default_str();
+  app.add_option("--bounce-rays", s.bounce_rays, "Rays per bounce-mesh vertex and sensor gather [16, 1048576]")->capture_default_str();
+  app.add_option("--bounces", s.bounces, "Interreflection bounces [0, 16]")->capture_default_str();
+  app.add_option("--max-edge", s.max_edge_m, "Bounce mesh refinement: longest triangle edge, m [0.001, 100]")->capture_default_str();
+  app.add_option("--sun-disc-samples", s.sun_disc_samples, "Visibility rays over the sun's disc [1, 256]")->capture_default_str();
+  app.add_option("--sun-bounce-rays", s.sun_bounce_rays, "Gather rays per sensor for the sun's interreflection [16, 65536]")->capture_default_str();
+  app.add_option("--sky-basis", sky_basis,
+                 "Sky representation of the numbers: auto (SH where exact within --sh-error-target, else sky patches), sh, patches")
+      ->capture_default_str();
+  app.add_option("--sky-patches", s.sky_patches,
+                 "Reinhart subdivision MF of the direct light's sky patches (MF 4 = 2305 patches) [1, 32]")->capture_default_str();
+  app.add_option("--sky-patch-depth", s.sky_patch_depth,
+                 "Refinement levels of the sky-patch quadrature where visibility changes (cells of 1/2^depth of a patch) [1, 10]")
+      ->capture_default_str();
+  app.add_option("--sky-patch-rays", s.sky_patch_rays,
+                 "With sky patches: rays per sensor that detect slivers of sky for the patch quadrature (instead of --rays) [16, 1048576]")
+      ->capture_default_str();
+  app.add_option("--bounce-sky-patches", s.bounce_sky_patches,
+                 "Reinhart subdivision MF of the interreflected light's sky patches, 0 = SH [0, 32]")->capture_default_str();
+  app.add_option("--sh-error-target", s.sh_error_target,
+                 "auto basis: SH is used where its error bound is at most this fraction of the horizontal sky illuminance [0, 1]")
+      ->capture_default_str();
+  app.add_option("--threads", s.threads, "Worker threads (0 = all cores); results do not depend on it")->capture_default_str();
+  app.add_option("--seed", s.seed, "Random seed of the ray directions")->capture_default_str();
+}
+
+}  // namespace apps

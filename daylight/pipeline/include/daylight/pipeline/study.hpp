@@ -1,0 +1,116 @@
+#pragma once
+// The daylight study (the project's main job) as a library function: a scene, sample points (sensors), a
+// place, one or more instants and a sky → per-sensor illuminance split by source, daylight factor under
+// skies without a sun, direct-sun visibility and exposure hours. No files: `daylight study`
+// (apps/daylight/cmd_study.cpp, through apps::run_study) reads the inputs and writes the outputs.
+//
+// Pipeline (DESIGN.md §4): transfer of the sensors once (Embree; sky SH + ground term, k bounces; the
+// sky-patch coefficients only when some time's sky needs them), then per time: sun position → Sky → sky
+// basis projection (sky_basis.hpp) → E = π(Σ LᵢTᵢ + L_g T_g) + sun terms. The sun's direct part is one
+// visibility ray per sensor (or several over the disc), its interreflected part a one-bounce gather
+// (transfer.hpp); neither is computed when no time has a sun above the horizon, and the bounce passes are
+// skipped for zero reflectance (simulate only what the scene calls for).
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "daylight/illuminance.hpp"
+#include "daylight/location.hpp"
+#include "daylight/sky.hpp"
+#include "daylight/sky_basis.hpp"
+#include "daylight/sun.hpp"
+#include "daylight/time.hpp"
+#include "daylight/transfer/transfer.hpp"
+
+namespace dl {
+
+/// The transfer and sky-basis settings of a study; the annual run uses the same ones (same names, same
+/// defaults, same ranges: one vocabulary across programs). validate() names the program options.
+struct StudySettings {
+  int bands = 3;              ///< SH bands of sky and transfer, [1, 16]
+  int rays = 8192;            ///< rays per sensor for the direct sky and ground light, [16, 1 048 576]
+  int bounce_rays = 256;      ///< rays per bounce-mesh vertex and per sensor gather of the bounces, [16, 1 048 576]
+  int bounces = 8;            ///< interreflection bounces, [0, 16]
+  double max_edge_m = 0.5;    ///< bounce mesh: triangles refined to this longest edge [m], (0, 100]
+  int sun_disc_samples = 1;   ///< visibility rays over the sun's disc (penumbra), [1, 256]
+  int sun_bounce_rays = 256;  ///< gather rays per sensor for the sun's interreflected part, [16, 65536]
+  int threads = 0;            ///< 0 = all hardware threads
+  std::uint64_t seed = 1;
+  /// The sky basis of the numbers (dl::SkyBasisMode, sky_basis.hpp): auto = SH where its error bound is
+  /// within sh_error_target × D_v (band-limited skies), sky patches otherwise.
+  SkyBasisMode sky_basis = SkyBasisMode::Automatic;
+  int sky_patches = 4;         ///< Reinhart MF of the direct light's sky patches, [1, 32]
+  int sky_patch_depth = 4;     ///< refinement levels of the direct light's sky-patch quadrature, [1, 10]
+  /// With sky patches the direct light comes from the patch quadrature and `rays` is not used: this many
+  /// rays per sensor only detect slivers of sky the cells might miss, [16, 1 048 576].
+  int sky_patch_rays = 2048;
+  int bounce_sky_patches = 1;  ///< Reinhart MF of the interreflected light's sky patches, [0, 32]; 0 = SH
+  double sh_error_target = 1e-4;  ///< [0, 1], fraction of D_v
+  SkyBasisSettings basis_settings() const;
+  /// The transfer of these settings, with the sky-patch coefficients when `patches` (the study's choice).
+  SensorTransferSettings transfer_settings(bool patches) const;
+  void validate() const;  ///< InvalidArgument naming the option (--bands, ...), the value and the range
+};
+
+/// The inputs of a study, all in the ENU world frame (metres, radians).
+struct StudyInput {
+  SceneGeometry geometry;
+  std::vector<SamplePoint> points;  ///< sensors (position, unit normal)
+  Location location;
+  Atmosphere atmosphere;            ///< refraction of the apparent sun
+  SunAlgorithm sun_algorithm = SunAlgorithm::Spa;
+  SkySpec sky;
+  std::vector<Instant> instants;    ///< the times, in order
+  double step_h = 0.0;              ///< > 0 for a regular series (weights = step, ends half)
+  StudySettings settings;
+  int reference_paths = 0;     ///< > 0: also trace the brute-force reference with this many paths per sensor
+  int reference_bounces = 8;   ///< reflections per reference path
+};
+
+/// One evaluated time.
+struct StudyTime {
+  Instant instant;
+  SolarPosition solar_position;          ///< its apparent angles build the Sky
+  double zenith_luminance_cd_m2 = 0.0;
+  double diffuse_horizontal_lx = 0.0;    ///< Dv, unobstructed horizontal sky illuminance
+  double sun_normal_lx = 0.0;            ///< E_vn (0 without a sun)
+  double ground_luminance_cd_m2 = 0.0;
+  double weight_h = 0.0;                 ///< hours this sample stands for (sun-exposure hours)
+  std::vector<IlluminanceParts> parts;   ///< per sensor [lx]
+  std::vector<double> sun_visibility;    ///< per sensor, fraction of the disc seen, [0, 1]
+  std::vector<double> daylight_factor_pct;  ///< per sensor; empty unless the sky has no sun
+  SkyBasis basis = SkyBasis::SphericalHarmonics;  ///< the sky basis the numbers were computed in
+  double sh_error_bound_lx = 0.0;     ///< B_SH of the sky (sky_basis.hpp)
+  double patch_error_bound_lx = 0.0;  ///< B_P of the sky's fine patches (0 with SH)
+  std::vector<double> reference_total_lx;   ///< brute-force path-traced total per sensor (when asked)
+  std::vector<double> reference_standard_error_lx;
+};
+
+struct StudyTimings {
+  double load_wall_s = 0.0, transfer_wall_s = 0.0, sun_wall_s = 0.0, evaluate_wall_s = 0.0;
+  double total_wall_s = 0.0, total_cpu_s = 0.0;
+  double reference_wall_s = 0.0;  ///< the brute-force reference, not included in total_*
+};
+
+struct StudyResult {
+  std::vector<StudyTime> times;
+  std::vector<double> sun_hours;   ///< per sensor, Σ visibility × weight_h [h]
+  std::optional<std::vector<double>> mean_daylight_factor_pct;  ///< per sensor, mean over the times
+  std::string transfer_summary;
+  bool patch_transfer = false;     ///< the transfer has sky-patch coefficients (some time needed them)
+  std::size_t scene_triangles = 0, bounce_triangles = 0;
+  StudyTimings timings;            ///< load_wall_s is the caller's (0 here)
+};
+
+/// Runs the study. Progress in [0, 1] on `progress` (may be empty; return false to cancel → Cancelled).
+/// Throws InvalidArgument for invalid settings, no points or no instants, before any ray is traced.
+StudyResult run_study(const StudyInput& input, const std::function<bool(double)>& progress = {});
+
+/// Weights (hours) of sample times: a regular series of step h gets h each (ends h/2, trapezoidal); an
+/// irregular list gets half the distance to each neighbour; a single time 0.
+std::vector<double> time_weights_h(const std::vector<double>& jd_ut, double step_h);
+
+}  // namespace dl
