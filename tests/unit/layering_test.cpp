@@ -77,5 +77,5 @@ TEST(Layering, PipelineDoesNoFileIoAndHasNoCli) {
       if (std::regex_search(line, kIo)) ADD_FAILURE() << e.path().string() << ":" << n << ": " << line;
     }
   }
-  EXPECT_GE(files, 2u);
+  EXPECT_GE(files, 4u);
 }
