@@ -64,15 +64,6 @@ std::string fmt(double v, int decimals) {
   return buf;
 }
 
-// Rounds up to 1, 2 or 5 × 10^k.
-double nice_ceiling(double v) {
-  if (!(v > 0.0)) return 1.0;
-  const double mag = std::pow(10.0, std::floor(std::log10(v)));
-  for (double m : {1.0, 2.0, 5.0, 10.0})
-    if (v <= m * mag * (1 + 1e-12)) return m * mag;
-  return 10.0 * mag;
-}
-
 ordered_json stats_json(const dl::DistributionStats& s, const char* unit) {
   return {{"unit", unit},       {"mean", s.mean},     {"min", s.min},
           {"max", s.max},       {"median", s.median}, {"uniformity_min_over_mean", s.uniformity}};
@@ -335,20 +326,13 @@ int run(Options o) {
     plan.scale.title = "E [lx]";
     plan.decimals = 0;
   }
-  plan.scale.quantity = render::PhotometricQuantity::Illuminance;
-  const auto [vmin, vmax] = std::minmax_element(plan_values.begin(), plan_values.end());
-  plan.scale.max_value = nice_ceiling(*vmax);
-  plan.scale.bands = 10;
-  if (*vmin > 0.0 && *vmax / *vmin > 20.0) {
-    // A side-lit room spans two decades: a log scale keeps the back of the room readable.
-    // Whole decades, three bands each (edges at 1, 2.15, 4.64 × 10^k).
-    plan.scale.scale = render::FalseColourScale::Log;
-    const double lo = std::floor(std::log10(*vmin)), hi = std::ceil(std::log10(*vmax));
-    plan.scale.min_value = std::pow(10.0, lo);
-    plan.scale.max_value = std::pow(10.0, std::max(hi, lo + 1.0));
-    plan.scale.bands = static_cast<int>(3.0 * std::max(hi - lo, 1.0));
-  } else {
-    plan.scale.min_value = 0.0;
+  {
+    // Legend at 1–2–5 steps (log in whole decades when the values span more than a factor 20, as a
+    // side-lit room does), the room's outline cut 0.5 m above the work plane, a metre scale.
+    const auto [vmin, vmax] = std::minmax_element(plan_values.begin(), plan_values.end());
+    const std::string legend_title = plan.scale.title;
+    plan.scale = apps::one_two_five_scale(*vmin, *vmax, render::PhotometricQuantity::Illuminance, legend_title);
+    plan.outline = apps::plan_outline(in.mesh, apps::plan_cut_height_m(r.sensors));
   }
   apps::write_png(out / "plan.png", apps::render_plan(r.sensors, plan_values, plan));
   const double total_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();

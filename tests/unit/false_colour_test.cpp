@@ -321,3 +321,45 @@ TEST(Image, UpscaleNearest) {
 }
 
 }  // namespace
+
+TEST(FalseColour, OneTwoFiveEdgesOnLogAndLinearScales) {
+  // Log: every 1, 2, 5 × 10^k inside the range plus its ends (the study's old 3-per-decade bands gave
+  // 2.15, 4.64, 21.5, 46.4).
+  const auto log = one_two_five_edges(10.0, 10000.0, FalseColourScale::Log);
+  const std::vector<double> want{10, 20, 50, 100, 200, 500, 1000, 2000, 5000, 10000};
+  ASSERT_EQ(log.size(), want.size());
+  for (std::size_t k = 0; k < want.size(); ++k) EXPECT_NEAR(log[k], want[k], 1e-9 * want[k]);
+  // Linear: the smallest 1–2–5 step with at most max_bands bands, the range rounded out to it.
+  EXPECT_EQ(one_two_five_edges(0.0, 100.0, FalseColourScale::Linear, 10),
+            (std::vector<double>{0, 10, 20, 30, 40, 50, 60, 70, 80, 90, 100}));
+  const auto lin = one_two_five_edges(0.0, 1865.0, FalseColourScale::Linear, 10);
+  EXPECT_NEAR(lin[1], 200.0, 1e-9);
+  EXPECT_NEAR(lin.back(), 2000.0, 1e-9);
+  EXPECT_LE(lin.size(), 11u);
+  EXPECT_THROW(one_two_five_edges(0.0, 10.0, FalseColourScale::Log), dl::InvalidArgument);
+  EXPECT_THROW(one_two_five_edges(5.0, 5.0, FalseColourScale::Linear), dl::InvalidArgument);
+}
+
+TEST(FalseColour, ExplicitBandEdgesColourAndTick) {
+  FalseColourSpec spec;
+  spec.scale = FalseColourScale::Log;
+  spec.min_value = 10.0;
+  spec.max_value = 1000.0;
+  spec.band_edges = one_two_five_edges(10.0, 1000.0, FalseColourScale::Log);  // 10 20 50 100 200 500 1000
+  const auto ticks = legend_ticks(spec);
+  ASSERT_EQ(ticks.size(), 7u);
+  EXPECT_EQ(ticks[1].label, "20");
+  EXPECT_EQ(ticks[2].label, "50");
+  // Values inside one band share its colour (the centre of [log 20, log 50] on the scale); bands differ.
+  EXPECT_EQ(false_colour(spec, 21.0), false_colour(spec, 49.0));
+  EXPECT_NE(false_colour(spec, 49.0), false_colour(spec, 51.0));
+  const double t20 = scale_position(spec, 20.0), t50 = scale_position(spec, 50.0);
+  EXPECT_NEAR(banded_position(spec, scale_position(spec, 30.0)), 0.5 * (t20 + t50), kPositionTolerance);
+  // Edges must span the range and increase; the GPU path refuses them.
+  FalseColourSpec bad = spec;
+  bad.band_edges = {10.0, 50.0, 20.0, 1000.0};
+  EXPECT_THROW(validate(bad), dl::InvalidArgument);
+  bad.band_edges = {20.0, 1000.0};
+  EXPECT_THROW(validate(bad), dl::InvalidArgument);
+  EXPECT_THROW(false_colour_gpu(spec), dl::InvalidArgument);
+}

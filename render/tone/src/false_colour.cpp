@@ -47,6 +47,52 @@ void validate(const FalseColourSpec& spec) {
     throw dl::InvalidArgument("false-colour maximum = " + dl::format_value(spec.max_value) + " " + unit +
                               " must be greater than the minimum " + dl::format_value(spec.min_value) + " " + unit);
   if (spec.bands != 0) dl::require_in_range("false-colour bands", spec.bands, 2, 64);
+  if (!spec.band_edges.empty()) {
+    const auto& e = spec.band_edges;
+    dl::require_in_range("false-colour band edges", static_cast<int>(e.size()), 2, 65);
+    const double tol = 1e-9 * (std::abs(spec.max_value) + std::abs(spec.min_value));
+    if (std::abs(e.front() - spec.min_value) > tol || std::abs(e.back() - spec.max_value) > tol)
+      throw dl::InvalidArgument("false-colour band edges must start at the minimum " + dl::format_value(spec.min_value) +
+                                " and end at the maximum " + dl::format_value(spec.max_value) + " " + unit);
+    for (std::size_t k = 1; k < e.size(); ++k)
+      if (!(e[k] > e[k - 1]))
+        throw dl::InvalidArgument("false-colour band edges must increase (edge " + std::to_string(k) + " = " +
+                                  dl::format_value(e[k]) + " " + unit + ")");
+  }
+}
+
+std::vector<double> one_two_five_edges(double lo, double hi, FalseColourScale scale, int max_bands) {
+  dl::require_finite("legend minimum", lo);
+  dl::require_finite("legend maximum", hi);
+  dl::require_in_range("legend bands", max_bands, 1, 64);
+  if (!(hi > lo)) throw dl::InvalidArgument("legend maximum " + dl::format_value(hi) + " must exceed the minimum " + dl::format_value(lo));
+  constexpr double kSnap = 1e-9;  // relative: 2.0000000001 counts as 2
+  std::vector<double> e;
+  if (scale == FalseColourScale::Log) {
+    if (!(lo > 0.0)) throw dl::InvalidArgument("legend minimum " + dl::format_value(lo) + " must be > 0 on a log scale");
+    e.push_back(lo);
+    for (int k = static_cast<int>(std::floor(std::log10(lo))) - 1; k <= static_cast<int>(std::ceil(std::log10(hi))); ++k)
+      for (double m : {1.0, 2.0, 5.0}) {
+        const double v = m * std::pow(10.0, k);
+        if (v > lo * (1 + kSnap) && v < hi * (1 - kSnap)) e.push_back(v);
+      }
+    e.push_back(hi);
+    return e;
+  }
+  const double span = hi - lo;
+  double step = 0.0;
+  for (int k = static_cast<int>(std::floor(std::log10(span / max_bands))) - 1; step == 0.0; ++k)
+    for (double m : {1.0, 2.0, 5.0}) {
+      const double s = m * std::pow(10.0, k);
+      const double a = std::floor(lo / s + kSnap), b = std::ceil(hi / s - kSnap);
+      if (b - a <= max_bands) {
+        step = s;
+        break;
+      }
+    }
+  const double a = std::floor(lo / step + kSnap), b = std::ceil(hi / step - kSnap);
+  for (double k = a; k <= b + 0.5; k += 1.0) e.push_back(k * step == 0.0 ? 0.0 : k * step);
+  return e;
 }
 
 double scale_position(const FalseColourSpec& spec, double v) {
@@ -63,7 +109,18 @@ double scale_position(const FalseColourSpec& spec, double v) {
 }
 
 double banded_position(const FalseColourSpec& spec, double t) {
-  if (spec.bands <= 0 || std::isnan(t)) return t;
+  if (std::isnan(t)) return t;
+  if (!spec.band_edges.empty()) {
+    const auto& e = spec.band_edges;
+    double lo = 0.0;
+    for (std::size_t k = 1; k < e.size(); ++k) {
+      const double hi = scale_position(spec, e[k]);
+      if (t < hi || k + 1 == e.size()) return 0.5 * (lo + hi);
+      lo = hi;
+    }
+    return t;
+  }
+  if (spec.bands <= 0) return t;
   const double n = spec.bands;
   const double k = std::min(std::floor(std::clamp(t, 0.0, 1.0) * n), n - 1.0);
   return (k + 0.5) / n;
@@ -142,7 +199,9 @@ std::string format_legend_value(double v) {
 std::vector<LegendTick> legend_ticks(const FalseColourSpec& spec) {
   validate(spec);
   std::vector<double> values;
-  if (spec.bands > 0) {
+  if (!spec.band_edges.empty()) {
+    values = spec.band_edges;
+  } else if (spec.bands > 0) {
     for (int k = 0; k <= spec.bands; ++k) values.push_back(value_at_position(spec, static_cast<double>(k) / spec.bands));
   } else if (spec.scale == FalseColourScale::Linear) {
     constexpr int kIntervals = 5;

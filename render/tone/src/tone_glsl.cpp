@@ -5,6 +5,7 @@
 #include <string>
 
 #include "colour_tables.hpp"
+#include "daylight/error.hpp"
 
 namespace render {
 
@@ -114,6 +115,8 @@ std::string_view tone_glsl_source() {
 }
 
 FalseColourGpu false_colour_gpu(const FalseColourSpec& spec) {
+  if (!spec.band_edges.empty())
+    throw dl::InvalidArgument("false colour with explicit band edges is CPU only (the shader takes equal bands)");
   validate(spec);
   FalseColourGpu g;
   g.mode = {static_cast<int>(spec.map), static_cast<int>(spec.scale), spec.bands};

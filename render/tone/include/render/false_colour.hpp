@@ -41,7 +41,18 @@ struct FalseColourSpec {
   ColourMap map = ColourMap::Turbo;
   /// Legend title; empty = "Illuminance [lx]" / "Luminance [cd/m²]".
   std::string title;
+  /// Explicit band boundaries in the unit of `quantity`, strictly increasing, the first equal to min_value
+  /// and the last to max_value, 2 … 65 of them: the bands are these intervals (each drawn in the colour
+  /// of its centre on the scale), the legend ticks every boundary, and `bands` is not used. Made by
+  /// one_two_five_edges for legends at 1–2–5 steps. CPU only (false_colour_gpu refuses them).
+  std::vector<double> band_edges;
 };
+
+/// Band boundaries at 1–2–5 steps covering [min, max]: on a log scale every 1, 2 and 5 × 10^k inside the
+/// range plus its ends (e.g. 10 … 10000 → 10, 20, 50, 100, …, 10000); on a linear scale multiples of the
+/// smallest step s ∈ {1, 2, 5} × 10^k that gives at most max_bands bands, from ⌊min/s⌋·s to ⌈max/s⌉·s.
+/// min < max (min > 0 for log), max_bands in [1, 64]; InvalidArgument otherwise.
+std::vector<double> one_two_five_edges(double min_value, double max_value, FalseColourScale scale, int max_bands = 12);
 
 /// Throws dl::InvalidArgument naming the field and its valid range (finite range, min < max,
 /// min > 0 for Log, bands 0 or 2…64).
@@ -51,7 +62,8 @@ void validate(const FalseColourSpec& spec);
 ///   Linear: t = (v − min)/(max − min);  Log: t = (log10 v − log10 min)/(log10 max − log10 min).
 /// Values outside the range clamp to 0 or 1 (v ≤ 0 on a log scale → 0); NaN → NaN.
 double scale_position(const FalseColourSpec& spec, double value);
-/// t after banding: continuous → t; n bands → the band centre (k + ½)/n with k = min(⌊t n⌋, n − 1).
+/// t after banding: continuous → t; n bands → the band centre (k + ½)/n with k = min(⌊t n⌋, n − 1);
+/// explicit band_edges → the centre (t_k + t_{k+1})/2 of the band [t_k, t_{k+1}) holding t.
 double banded_position(const FalseColourSpec& spec, double t);
 /// Colour map at t ∈ [0, 1] (clamped; NaN → 0): sRGB-encoded display components in [0, 1] (the maps are
 /// defined on display values, so no further encoding is applied).
@@ -73,7 +85,7 @@ struct LegendTick {
   std::string label;      ///< value as printed (format_legend_value)
 };
 
-/// The labelled values: banded → every band boundary (bands + 1 ticks); continuous linear → 6 equally
+/// The labelled values: explicit band_edges → each edge; banded → every band boundary (bands + 1 ticks); continuous linear → 6 equally
 /// spaced values; continuous log → each decade inside the range (plus the ends when fewer than 3 decades
 /// fall inside). position = scale_position(value) for every tick.
 std::vector<LegendTick> legend_ticks(const FalseColourSpec& spec);
