@@ -57,4 +57,13 @@ std::string SimulationOptions::transfer_text(bool patches) const {
   return t.str();
 }
 
+nlohmann::ordered_json SimulationOptions::summary_json() const {
+  const StudySettings& s = settings;
+  return {{"bands", s.bands}, {"rays", s.rays}, {"bounce_rays", s.bounce_rays}, {"bounces", s.bounces},
+          {"max_edge_m", s.max_edge_m}, {"sun_disc_samples", s.sun_disc_samples}, {"sun_bounce_rays", s.sun_bounce_rays},
+          {"seed", s.seed}, {"sky_basis", sky_basis}, {"sky_patches_mf", s.sky_patches},
+          {"sky_patch_depth", s.sky_patch_depth}, {"sky_patch_rays", s.sky_patch_rays},
+          {"bounce_sky_patches_mf", s.bounce_sky_patches}, {"sh_error_target", s.sh_error_target}};
+}
+
 }  // namespace apps

@@ -6,6 +6,7 @@
 #include <string>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include "apps/study.hpp"
 
@@ -23,6 +24,8 @@ struct SimulationOptions {
   StudySettings resolve() const;
   /// One line of every setting that changes a transfer (cache keys, file headers).
   std::string transfer_text(bool patches) const;
+  /// The settings as summary.json records them (same keys in every program).
+  nlohmann::ordered_json summary_json() const;
 };
 
 }  // namespace apps
