@@ -4,7 +4,11 @@
 //   2. SH bands per sky type: unobstructed horizontal and vertical illuminance from n-band SH against the
 //      direct adaptive quadrature of the same sky, with and without windowing, and the projection time;
 //   3. the study pipeline on the example room (rays, bounce rays, bounces) against the converged
-//      brute-force reference (references/sidelit_room_overcast_df_reference.csv), error vs total CPU time.
+//      brute-force reference (references/sidelit_room_overcast_df_reference.csv), error vs total CPU time;
+//   4. CIE 171:2006 tests 5.9, 5.11, 5.13, 5.14 (16 skies) against an independent quadrature: SH at 3, 5, 8
+//      and 16 bands and the sky patches at three settings, with CPU time (apps/cie171.hpp);
+//   5. the side-lit room under cie:12, cie:7 and intermediate with the sun at three positions against the
+//      brute-force tracer (references/accuracy/sidelit_room_*_reference.csv).
 // Times are CPU times (std::clock of this process) of repeated runs, median of several repeats.
 
 #include <algorithm>
@@ -21,6 +25,7 @@
 #include <sstream>
 
 #include "apps/command.hpp"
+#include "apps/cie171.hpp"
 #include "apps/csv.hpp"
 #include "apps/file_io.hpp"
 #include "apps/image_io.hpp"
@@ -33,6 +38,7 @@
 #include "daylight/sky.hpp"
 #include "daylight/sun.hpp"
 #include "daylight/transfer_data.hpp"
+#include "daylight/pipeline/study.hpp"
 #include "daylight/version.hpp"
 
 #ifndef DAYLIGHT_EXAMPLE_DIR
@@ -217,7 +223,9 @@ struct ReferenceDf {
   std::string provenance;
 };
 
-ReferenceDf read_reference(const fs::path& path) {
+// A reference CSV: `# ` provenance lines, then a table with the two named columns.
+ReferenceDf read_reference(const fs::path& path, const char* value_column = "daylight_factor_pct",
+                           const char* error_column = "standard_error_pct") {
   std::ifstream in(path);
   if (!in) throw dl::InvalidArgument("cannot open reference '" + path.string() + "'");
   ReferenceDf r;
@@ -228,11 +236,11 @@ ReferenceDf read_reference(const fs::path& path) {
     else body << line << "\n";
   }
   const auto t = apps::parse_csv(body, path.string());
-  const auto c = t.require_column("daylight_factor_pct", path.string());
-  const auto s = t.require_column("standard_error_pct", path.string());
+  const auto c = t.require_column(value_column, path.string());
+  const auto s = t.require_column(error_column, path.string());
   for (const auto& row : t.rows) {
-    r.df_pct.push_back(apps::parse_double(row[c], "reference daylight_factor_pct"));
-    r.se_pct.push_back(apps::parse_double(row[s], "reference standard_error_pct"));
+    r.df_pct.push_back(apps::parse_double(row[c], std::string("reference ") + value_column));
+    r.se_pct.push_back(apps::parse_double(row[s], std::string("reference ") + error_column));
   }
   return r;
 }
@@ -320,6 +328,158 @@ void study_section(std::ostream& md, const fs::path& out, const Options& o) {
   md << "\n![study pipeline](study_pipeline.png)\n\nReference provenance:\n\n```\n" << ref.provenance << "```\n\n";
 }
 
+// ---- 4. CIE 171:2006 daylight cases --------------------------------------------------------------------
+
+struct SuiteSetting {
+  std::string label;
+  apps::StudySettings settings;
+};
+
+std::vector<SuiteSetting> suite_settings(bool quick, int threads) {
+  auto with = [&](dl::SkyBasisMode mode, int bands, int mf, int depth) {
+    apps::StudySettings s;  // the defaults of `daylight study` and `daylight transfer`
+    s.sky_basis = mode;
+    s.bands = bands;
+    s.sky_patches = mf;
+    s.sky_patch_depth = depth;
+    s.threads = threads;
+    return s;
+  };
+  using M = dl::SkyBasisMode;
+  if (quick) return {{"SH 3 bands", with(M::SphericalHarmonics, 3, 4, 4)}, {"default (auto)", with(M::Automatic, 3, 4, 4)}};
+  return {{"SH 3 bands", with(M::SphericalHarmonics, 3, 4, 4)},   {"SH 5 bands", with(M::SphericalHarmonics, 5, 4, 4)},
+          {"SH 8 bands", with(M::SphericalHarmonics, 8, 4, 4)},   {"SH 16 bands", with(M::SphericalHarmonics, 16, 4, 4)},
+          {"default (auto: MF 4, depth 4)", with(M::Automatic, 3, 4, 4)},
+          {"patches MF 2, depth 4", with(M::Patches, 3, 2, 4)}, {"patches MF 4, depth 5", with(M::Patches, 3, 4, 5)}};
+}
+
+void cie171_section(std::ostream& md, const Options& o) {
+  namespace c171 = apps::cie171;
+  const double tolerance = o.quick ? 1e-6 : 1e-8;
+  const double t0 = cpu_now_s();
+  const auto reference = c171::reference_table(tolerance);
+  const double t_ref = cpu_now_s() - t0;
+  const auto settings = suite_settings(o.quick, o.threads);
+  std::vector<c171::SuiteResult> results;
+  for (const auto& s : settings) results.push_back(c171::run_suite(s.settings, reference));
+  md << "## 4. CIE 171:2006 daylight test cases\n\nTests 5.9 (roof opening 1 × 1 and 4 × 4 m), 5.11 (facade "
+        "opening 2 × 1 and 4 × 3 m), 5.13 (2 × 1 m window under a 0.5 / 1 / 2 m overhang) and 5.14 (facing a "
+        "6 m distant wall), 16 skies (CIE general skies 1–15 and the traditional overcast sky), points A–N and "
+        "G′–N′: SC + ERC in % of D_v against an independent Gauss–Kronrod quadrature over the opening "
+        "(apps/cie171.hpp, relative tolerance " << fmt(tolerance, "%.0e") << ", " << reference.size()
+     << " values in " << fmt(t_ref, "%.1f") << " s CPU; cross-checked with closed forms and published values in "
+        "tests/validation/cie171_test.cpp). Relative error against max(reference, "
+     << fmt(c171::kRelativeFloor_pct, "%.1f") << " % SC). CPU: the eight transfers, and every sky projected "
+        "and evaluated.\n\n| setting | mean [%] | worst [%] | worst at | transfer CPU [s] | skies CPU [ms] |\n"
+        "|---|---|---|---|---|---|\n";
+  for (std::size_t k = 0; k < settings.size(); ++k) {
+    const auto& r = results[k];
+    md << "| " << settings[k].label << " | " << fmt(100 * r.mean_relative_error, "%.2f") << " | "
+       << fmt(100 * r.worst_relative_error, "%.2f") << " | " << r.worst_at << " | " << fmt(r.transfer_cpu_s, "%.2f")
+       << " | " << fmt(1e3 * r.evaluate_cpu_s, "%.1f") << " |\n";
+  }
+  md << "\nPer test and sky, mean / worst relative error [%]:\n\n| test | sky |";
+  for (const auto& s : settings) md << " " << s.label << " |";
+  md << "\n|---|---|";
+  for (std::size_t k = 0; k < settings.size(); ++k) md << "---|";
+  md << "\n";
+  for (std::size_t j = 0; j < results.front().per_case_sky.size(); ++j) {
+    const auto& first = results.front().per_case_sky[j];
+    md << "| " << first.case_id << " | " << first.sky << " |";
+    for (const auto& r : results)
+      md << " " << fmt(100 * r.per_case_sky[j].mean_relative_error, "%.2f") << " / "
+         << fmt(100 * r.per_case_sky[j].worst_relative_error, "%.2f") << " |";
+    md << "\n";
+  }
+  md << "\n";
+}
+
+// ---- 5. The side-lit room with the sun -----------------------------------------------------------------
+
+struct SunnyCase {
+  std::string sky;  // --sky spelling
+  double altitude_deg, azimuth_deg;
+};
+
+void sunny_room_section(std::ostream& md, const Options& o) {
+  const fs::path dir = DAYLIGHT_EXAMPLE_DIR;
+  const fs::path refs = dir.parent_path() / "accuracy";
+  const auto mesh = apps::load_scene(dir / "sidelit_room.obj", dl::UpAxis::PosZ, 0.0);
+  const auto sensors = apps::read_sensors_csv(dir / "sidelit_room_sensors.csv", dl::UpAxis::PosZ, 0.0);
+  std::vector<SunnyCase> cases;
+  for (const char* sky : {"cie:12", "cie:7", "intermediate"})
+    for (const auto& [alt, az] : {std::pair{15.0, 120.0}, {35.0, 180.0}, {60.0, 210.0}}) cases.push_back({sky, alt, az});
+  if (o.quick) cases = {{"cie:12", 35.0, 180.0}};
+  struct Config {
+    std::string label;
+    apps::StudySettings settings;
+  };
+  std::vector<Config> configs(o.quick ? 1 : 4);
+  configs[0].label = "default";
+  if (!o.quick) {
+    configs[1].label = "SH 3 bands (the sky in SH)";
+    configs[1].settings.sky_basis = dl::SkyBasisMode::SphericalHarmonics;
+    configs[2].label = "default, --sun-bounce-rays 256";
+    configs[2].settings.sun_bounce_rays = 256;
+    configs[3].label = "default, --max-edge 0.35";
+    configs[3].settings.max_edge_m = 0.35;
+  }
+  md << "## 5. The side-lit room with the sun\n\nThe example room (96 sensors) under skies with a sun, direct "
+        "sun included, against the brute-force path tracer (`daylight transfer --reference`, its files in "
+        "references/accuracy/ with their provenance lines). Error of the total illuminance per sensor; bias = "
+        "mean signed relative error; CPU of the whole study (transfer, sun, evaluation), one run.\n\n"
+        "| sky | sun alt / az [°] | setting | mean abs. rel. error [%] | bias [%] | worst [%] | reference SE [%] | CPU [s] |\n"
+        "|---|---|---|---|---|---|---|---|\n";
+  std::size_t done = 0;
+  for (const auto& c : cases) {
+    std::string sky_file = c.sky;
+    std::replace(sky_file.begin(), sky_file.end(), ':', '-');
+    const fs::path ref_path = refs / ("sidelit_room_" + sky_file + "_alt" + fmt(c.altitude_deg, "%.0f") + "_az" +
+                                      fmt(c.azimuth_deg, "%.0f") + "_reference.csv");
+    if (!fs::exists(ref_path)) {
+      md << "| " << c.sky << " | " << fmt(c.altitude_deg, "%.0f") << " / " << fmt(c.azimuth_deg, "%.0f")
+         << " | (no reference file " << ref_path.filename().string() << ") | | | | | |\n";
+      continue;
+    }
+    const auto ref = read_reference(ref_path, "total_lx", "standard_error_lx");
+    if (ref.df_pct.size() != sensors.size())
+      throw dl::InvalidArgument(ref_path.string() + ": " + std::to_string(ref.df_pct.size()) + " rows, the example has " +
+                                std::to_string(sensors.size()) + " sensors");
+    double se = 0.0;
+    for (std::size_t i = 0; i < ref.df_pct.size(); ++i) se += ref.se_pct[i] / ref.df_pct[i];
+    se /= static_cast<double>(ref.df_pct.size());
+    for (const auto& cf : configs) {
+      dl::StudyInput in;
+      in.geometry = mesh.geometry();
+      in.points = apps::sample_points(sensors);
+      apps::SkyOptions so;
+      so.sky = c.sky;
+      in.sky = so.spec();
+      in.sun_angles = {{dl::deg_to_rad(c.altitude_deg), dl::deg_to_rad(c.azimuth_deg)}};
+      in.settings = cf.settings;
+      in.settings.threads = o.threads;
+      const double t0 = cpu_now_s();
+      const auto r = dl::run_study(in);
+      const double cpu = cpu_now_s() - t0;
+      double sum = 0.0, bias = 0.0, worst = 0.0;
+      const auto& parts = r.times.front().parts;
+      for (std::size_t i = 0; i < parts.size(); ++i) {
+        const double d = (parts[i].total_lx() - ref.df_pct[i]) / ref.df_pct[i];
+        sum += std::abs(d);
+        bias += d;
+        worst = std::max(worst, std::abs(d));
+      }
+      const double n = static_cast<double>(parts.size());
+      md << "| " << c.sky << " | " << fmt(c.altitude_deg, "%.0f") << " / " << fmt(c.azimuth_deg, "%.0f") << " | "
+         << cf.label << " | " << fmt(100 * sum / n, "%.2f") << " | " << fmt(100 * bias / n, "%+.2f") << " | "
+         << fmt(100 * worst, "%.2f") << " | " << fmt(100 * se, "%.2f") << " | " << fmt(cpu, "%.2f") << " |\n";
+    }
+    ++done;
+  }
+  if (done == 0) throw std::runtime_error("no reference file of the sunny side-lit room in " + refs.string());
+  md << "\n";
+}
+
 int run(const Options& o) {
   // Bad input fails before any output is written.
   if (!o.reference.empty()) (void)read_reference(o.reference);
@@ -339,6 +499,10 @@ int run(const Options& o) {
   sh_section(md, out, o.quick);
   std::cerr << "daylight accuracy: study pipeline...\n";
   study_section(md, out, o);
+  std::cerr << "daylight accuracy: CIE 171 test cases...\n";
+  cie171_section(md, o);
+  std::cerr << "daylight accuracy: the side-lit room with the sun...\n";
+  sunny_room_section(md, o);
   md << "Report written in " << fmt(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), "%.1f")
      << " s wall.\n";
   apps::write_file_atomically(out / "accuracy.md", [&](std::ostream& f) { f << md.str(); });
@@ -357,7 +521,7 @@ apps::CommandRun setup_accuracy(CLI::App& app) {
 }
 
 const apps::CommandRegistration kRegistration{
-    "accuracy", "Accuracy report: error vs time of sun algorithms, SH bands per sky, and the study pipeline",
+    "accuracy", "Accuracy report: error vs time of sun algorithms, SH bands per sky, the study pipeline, CIE 171 cases, the sunny room",
     &setup_accuracy};
 
 }  // namespace

@@ -57,6 +57,20 @@ TEST(AccuracyCli, QuickReportHasItsSectionsAndMeetsTheStudyTarget) {
   const auto overcast = row_cells(md, "| cie-overcast | 45 | 2 | none |");
   ASSERT_GE(overcast.size(), 6u);
   EXPECT_LT(apps::parse_double(overcast[4], "overcast Eh error"), 1e-9);
+  // CIE 171 (issue 9's target with the defaults: mean ≤ 1 %, worst ≤ 3 %) and the sunny room against its
+  // stored 1M-path reference (default settings: 0.47 % mean when measured; 1 % is the issue's target).
+  for (const char* s : {"## 4. CIE 171:2006 daylight test cases", "## 5. The side-lit room with the sun"})
+    EXPECT_NE(md.find(s), std::string::npos) << s;
+  const auto cie = row_cells(md, "| default (auto) |");
+  ASSERT_GE(cie.size(), 6u) << md;
+  EXPECT_LT(apps::parse_double(cie[1], "CIE 171 mean error"), 1.0);
+  EXPECT_LT(apps::parse_double(cie[2], "CIE 171 worst error"), 3.0);
+  const auto sh = row_cells(md, "| SH 3 bands |");
+  ASSERT_GE(sh.size(), 6u) << md;
+  EXPECT_GT(apps::parse_double(sh[1], "CIE 171 SH mean error"), 2.0);  // why the patches exist
+  const auto sunny = row_cells(md, "| cie:12 | 35 / 180 | default |");
+  ASSERT_GE(sunny.size(), 8u) << md;
+  EXPECT_LT(apps::parse_double(sunny[3], "sunny room mean error"), 1.0);
 }
 
 TEST(AccuracyCli, MissingReferenceIsAClearError) {

@@ -84,7 +84,10 @@ StudyResult run_study(const StudyInput& in, const std::function<bool(double)>& p
   const std::clock_t cpu_start = std::clock();
   in.settings.validate();
   if (in.points.empty()) throw InvalidArgument("the study has no sensors");
-  if (in.instants.empty()) throw InvalidArgument("the study has no times (give --time or --from/--to/--step)");
+  if (in.instants.empty() && in.sun_angles.empty())
+    throw InvalidArgument("the study has no times (give --time or --from/--to/--step)");
+  if (!in.instants.empty() && !in.sun_angles.empty())
+    throw InvalidArgument("the study has both instants and fixed sun positions: give one");
   auto report = [&](double f) { return progress ? progress(std::clamp(f, 0.0, 1.0)) : true; };
 
   StudyResult r;
@@ -100,7 +103,18 @@ StudyResult run_study(const StudyInput& in, const std::function<bool(double)>& p
     jds.push_back(t.jd_ut);
     r.times.push_back(std::move(st));
   }
-  const auto weights = time_weights_h(jds, in.step_h);
+  for (const HorizontalAngles& a : in.sun_angles) {
+    require_in_range("sun altitude", a.altitude_rad, -kHalfPi, kHalfPi, "rad");
+    require_in_range("sun azimuth", a.azimuth_rad, 0.0, kTwoPi, "rad");
+    StudyTime st;
+    st.solar_position.apparent_elevation_rad = st.solar_position.elevation_rad = a.altitude_rad;
+    st.solar_position.zenith_rad = kHalfPi - a.altitude_rad;
+    st.solar_position.azimuth_rad = wrap_two_pi(a.azimuth_rad);
+    st.solar_position.angular_radius_rad = Sky::kSunRadiusFromDistance;
+    jds.push_back(0.0);
+    r.times.push_back(std::move(st));
+  }
+  const auto weights = in.sun_angles.empty() ? time_weights_h(jds, in.step_h) : std::vector<double>(jds.size(), 0.0);
   for (std::size_t k = 0; k < r.times.size(); ++k) r.times[k].weight_h = weights[k];
 
   // Long series: Dv/Lz tabulated once (SkySeries, < 1e-6 relative) instead of integrated per time.

@@ -65,6 +65,9 @@ struct StudyInput {
   SunAlgorithm sun_algorithm = SunAlgorithm::Spa;
   SkySpec sky;
   std::vector<Instant> instants;    ///< the times, in order
+  /// Instead of instants (then `instants` must be empty): fixed apparent sun positions (validation at
+  /// given angles, as `daylight transfer --sun-altitude/--sun-azimuth`): 1 AU, the mean disc, weights 0.
+  std::vector<HorizontalAngles> sun_angles;
   double step_h = 0.0;              ///< > 0 for a regular series (weights = step, ends half)
   StudySettings settings;
   int reference_paths = 0;     ///< > 0: also trace the brute-force reference with this many paths per sensor
