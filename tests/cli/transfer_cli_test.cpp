@@ -131,6 +131,67 @@ TEST(TransferCli, ShardsMergeToTheWholeComputation) {
   fs::remove_all(d);
 }
 
+// Simulate only what the sky calls for: the band-limited overcast sky keeps SH; a sky with a circumsolar
+// peak gets the sky-patch coefficients (issue 9). The CSV header says which, with the error bounds; the
+// patch fields travel through the file, shards and merge bit for bit; an older-format file is recomputed.
+TEST(TransferCli, SkyRepresentationFollowsTheSkyAndTheFileKeepsIt) {
+  const fs::path d = temp_dir();
+  const std::string sunny = " --sky cie:12 --sun-altitude 35 --sun-azimuth 180 ";
+  const auto overcast = run("transfer " + kScene + " --sensors " + kSensors + kFast + "--sky cie-overcast");
+  ASSERT_EQ(overcast.status, 0) << overcast.err;
+  EXPECT_NE(overcast.out.find("# sky representation: SH, 3 bands"), std::string::npos) << overcast.out;
+  const std::string file = (d / "sunny.dltransfer").string();
+  const auto a = run("transfer " + kScene + " --sensors " + kSensors + kFast + sunny + "--out " + file);
+  ASSERT_EQ(a.status, 0) << a.err;
+  EXPECT_NE(a.out.find("# sky representation: sky patches (Reinhart MF 4"), std::string::npos) << a.out;
+  EXPECT_NE(a.out.find("sky error bounds"), std::string::npos) << a.out;
+  const auto f = apps::read_transfer_file(file, 0);
+  ASSERT_EQ(f.status, apps::CacheStatus::Valid);
+  const dl::PatchField* direct = f.file.find_patch_field("sensors_direct_patches");
+  ASSERT_NE(direct, nullptr);
+  EXPECT_EQ(direct->subdivision, 4);
+  EXPECT_EQ(direct->points, 96u);
+  EXPECT_TRUE(direct->consistent());
+  // The same sky forced into SH gives other numbers (the representation is really switched).
+  const auto sh = run("transfer " + kScene + " --sensors " + kSensors + kFast + sunny + "--sky-basis sh");
+  ASSERT_EQ(sh.status, 0) << sh.err;
+  EXPECT_NE(parse_output(sh.out).rows, parse_output(a.out).rows);
+  // A file of the older format (version 1, SH only) is not used: recomputed, with one line saying why.
+  {
+    std::fstream io(file, std::ios::in | std::ios::out | std::ios::binary);
+    const std::uint32_t v1 = 1;
+    io.seekp(8);
+    io.write(reinterpret_cast<const char*>(&v1), sizeof v1);
+  }
+  const auto b = run("transfer " + kScene + " --sensors " + kSensors + kFast + sunny + "--out " + file);
+  ASSERT_EQ(b.status, 0) << b.err;
+  EXPECT_NE(b.err.find("format version 1"), std::string::npos) << b.err;
+  EXPECT_NE(b.err.find("recomputing"), std::string::npos) << b.err;
+  EXPECT_EQ(parse_output(b.out).rows, parse_output(a.out).rows);
+  // Shards + merge keep the patch fields bit for bit.
+  const std::string s1 = (d / "p1.dltransfer").string(), s2 = (d / "p2.dltransfer").string(),
+                    merged = (d / "pm.dltransfer").string();
+  const std::string base = "transfer " + kScene + " --sensors " + kSensors + kFast + sunny + "--no-illuminance --quiet ";
+  ASSERT_EQ(run(base + "--shard 1/2 --out " + s1).status, 0);
+  ASSERT_EQ(run(base + "--shard 2/2 --out " + s2).status, 0);
+  ASSERT_EQ(run("transfer merge --out " + merged + " " + s1 + " " + s2).status, 0);
+  const auto m = apps::read_transfer_file(merged, 0), w = apps::read_transfer_file(file, 0);
+  ASSERT_EQ(m.status, apps::CacheStatus::Valid);
+  for (const char* name : {"sensors_direct_patches", "sensors_interreflected_patches"}) {
+    const dl::PatchField *pm = m.file.find_patch_field(name), *pw = w.file.find_patch_field(name);
+    ASSERT_NE(pm, nullptr) << name;
+    ASSERT_NE(pw, nullptr) << name;
+    EXPECT_EQ(pm->offsets, pw->offsets) << name;
+    EXPECT_EQ(pm->patch, pw->patch) << name;
+    EXPECT_EQ(pm->value, pw->value) << name;
+  }
+  // A sky resolution out of range: one line, exit 2.
+  const auto bad = run("transfer " + kScene + " --sensors " + kSensors + kFast + sunny + "--sky-patches 0");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("--sky-patches"), std::string::npos) << bad.err;
+  fs::remove_all(d);
+}
+
 TEST(TransferCli, ReferenceAgreesRoughlyWithTransfer) {
   const fs::path d = temp_dir();
   std::ofstream(d / "s.csv") << "x,y,z,nx,ny,nz\n2,1.5,0.85,0,0,1\n2,3,0.85,0,0,1\n";
