@@ -338,6 +338,23 @@ int run(Options o) {
   std::cout << "daylight study: " << n << " sensors, " << r.times.size() << " time(s), sky "
             << dl::sky_model_name(sky.model, sky.cie_type) << ", " << settings.bands << " bands, " << settings.rays
             << " rays, " << settings.bounces << " bounces (" << settings.bounce_rays << " rays each)\n";
+  {
+    std::size_t patch_times = 0;
+    double worst_bound_pct = 0.0;
+    for (const auto& st : r.times) {
+      const bool p = st.basis == dl::SkyBasis::Patches;
+      patch_times += p ? 1 : 0;
+      if (st.diffuse_horizontal_lx > 0.0)
+        worst_bound_pct = std::max(worst_bound_pct, 100.0 * (p ? st.patch_error_bound_lx : st.sh_error_bound_lx) /
+                                                        st.diffuse_horizontal_lx);
+    }
+    std::cout << "  sky representation: ";
+    if (patch_times == 0) std::cout << "SH (" << settings.bands << " bands) at every time";
+    else
+      std::cout << "sky patches (Reinhart MF " << settings.sky_patches << ") at " << patch_times << " of " << r.times.size()
+                << " times" << (patch_times < r.times.size() ? ", SH at the others" : "");
+    std::cout << "; sky error bound up to " << fmt(worst_bound_pct, 3) << " % of D_v\n";
+  }
   if (df_stats) {
     std::cout << "  daylight factor: mean " << fmt(df_stats->mean, 2) << " %, median " << fmt(df_stats->median, 2)
               << " %, min " << fmt(df_stats->min, 2) << " %, max " << fmt(df_stats->max, 2) << " %, uniformity "
