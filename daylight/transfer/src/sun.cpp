@@ -59,6 +59,37 @@ double disc_visibility(const RayScene::Impl& impl, const Vec3& o, const Vec3& s,
   return static_cast<double>(visible) / K;
 }
 
+// The sun's disc seen from many origins in one Embree stream call (the rays are coherent: K directions
+// shared by every origin): vis[i] = fraction of the K disc rays from origins[i] that are unoccluded.
+void batch_disc_visibility(const RayScene::Impl& impl, std::span<const Vec3> origins, const Vec3& s, const Vec3& b1,
+                           const Vec3& b2, double cos_r, int K, std::vector<RTCRay>& rays,
+                           std::vector<std::uint32_t>& owner, std::vector<double>& vis, std::uint64_t& traced) {
+  vis.assign(origins.size(), 0.0);
+  rays.clear();
+  owner.clear();
+  const double inv_k = 1.0 / K;
+  for (int k = 0; k < K; ++k) {
+    const Vec3 d = disc_direction(s, b1, b2, cos_r, k, K);
+    for (std::size_t i = 0; i < origins.size(); ++i) {
+      if (!impl.may_hit(origins[i], d)) {
+        vis[i] += inv_k;
+        continue;
+      }
+      rays.emplace_back();
+      set_ray(rays.back(), origins[i], d);
+      owner.push_back(static_cast<std::uint32_t>(i));
+    }
+  }
+  if (rays.empty()) return;
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  rtcOccluded1M(impl.scene, &ctx, rays.data(), static_cast<unsigned>(rays.size()), sizeof(RTCRay));
+  traced += rays.size();
+  for (std::size_t j = 0; j < rays.size(); ++j)
+    if (rays[j].tfar >= 0.0f) vis[owner[j]] += inv_k;
+}
+
 }  // namespace
 
 void sun_visibility(const RayScene& scene, std::span<const SamplePoint> points, const Vec3& s,
@@ -126,6 +157,46 @@ double interpolate(const RayScene::Impl& impl, const std::vector<double>& f, std
 
 }  // namespace
 
+namespace {
+
+// Scratch of direct_at_hits, reused across the points of a task.
+struct LitHits {
+  std::vector<Vec3> origins;
+  std::vector<std::uint32_t> index, owner;
+  std::vector<double> weight, vis, direct;
+  std::vector<RTCRay> rays;
+};
+
+// The direct sun E_d(h) = E_vn max(n_h·s, 0) V_sun(h) at each stored hit h (triangle, barycentrics) into
+// L.direct (0 where the face turns away or the triangle cannot be lit); one stream call for the shadow rays.
+template <class Hit, class MayBeLit>
+void direct_at_hits(const RayScene::Impl& impl, std::span<const Hit> hits, const Vec3& s, double E_vn_lx, double eps,
+                    const Vec3& b1, const Vec3& b2, double cos_r, int K, const MayBeLit& may_be_lit, LitHits& L,
+                    std::uint64_t& traced) {
+  const auto& g = impl.geometry;
+  L.direct.assign(hits.size(), 0.0);
+  L.origins.clear();
+  L.index.clear();
+  L.weight.clear();
+  for (std::size_t k = 0; k < hits.size(); ++k) {
+    const Hit& h = hits[k];
+    const Vec3 fn = impl.face_normal[h.triangle];
+    const double c = glm::dot(fn, s);
+    if (c <= 0.0 || !may_be_lit(h.triangle)) continue;
+    const auto& t = g.triangles[h.triangle];
+    const double u = h.u, w = h.v;
+    const Vec3 x = (1.0 - u - w) * g.positions[t[0]] + u * g.positions[t[1]] + w * g.positions[t[2]];
+    L.origins.push_back(x + eps * fn);
+    L.index.push_back(static_cast<std::uint32_t>(k));
+    L.weight.push_back(E_vn_lx * c);
+  }
+  if (L.origins.empty()) return;
+  batch_disc_visibility(impl, L.origins, s, b1, b2, cos_r, K, L.rays, L.owner, L.vis, traced);
+  for (std::size_t j = 0; j < L.index.size(); ++j) L.direct[L.index[j]] = L.weight[j] * L.vis[j];
+}
+
+}  // namespace
+
 SunBounceGather::SunBounceGather(const RayScene& scene, std::span<const SamplePoint> points, int rays,
                                  std::uint64_t seed, int threads, int bounces, int vertex_rays)
     : m_scene(&scene), m_rays(rays), m_vertex_rays(vertex_rays == 0 ? rays : vertex_rays), m_bounces(bounces) {
@@ -149,8 +220,8 @@ SunBounceGather::SunBounceGather(const RayScene& scene, std::span<const SamplePo
   require_in_range("sun bounces", bounces, 0, 64);
   const RayScene::Impl& impl = scene.impl();
   const double eps = scene.ray_epsilon_m();
-  std::vector<std::vector<Hit>> per_point(points.size());
-  std::vector<std::vector<VertexHit>> per_vertex;
+  std::vector<std::vector<SurfaceHit>> per_point(points.size());
+  std::vector<std::vector<SurfaceHit>> per_vertex;
   if (bounces >= 2) {
     vertex_ray_origins(scene, m_vertex_origin, m_vertex_normal);
     per_vertex.resize(m_vertex_origin.size());
@@ -167,14 +238,7 @@ SunBounceGather::SunBounceGather(const RayScene& scene, std::span<const SamplePo
       for (std::size_t p = r.begin(); p != r.end(); ++p) {
         const Vec3 n = glm::normalize(points[p].normal);
         gather_hits(impl, points[p].position + eps * n, n, rays, point_seed(seed, kStreamSunGather, p), dirs, hits,
-                    [&](std::uint32_t tri, float u, float v) {
-                      const auto& t = impl.geometry.triangles[tri];
-                      const double du = u, dv = v;
-                      const Vec3 x = (1.0 - du - dv) * impl.geometry.positions[t[0]] + du * impl.geometry.positions[t[1]] +
-                                     dv * impl.geometry.positions[t[2]];
-                      const Vec3 fn = impl.face_normal[tri];
-                      per_point[p].push_back(Hit{x + eps * fn, fn, impl.geometry.triangle_reflectance[tri], tri, u, v});
-                    });
+                    [&](std::uint32_t tri, float u, float v) { per_point[p].push_back(SurfaceHit{tri, u, v}); });
       }
     });
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, per_vertex.size(), 16), [&](const tbb::blocked_range<std::size_t>& r) {
@@ -182,7 +246,7 @@ SunBounceGather::SunBounceGather(const RayScene& scene, std::span<const SamplePo
       std::vector<RTCRayHit> hits;
       for (std::size_t v = r.begin(); v != r.end(); ++v)
         gather_hits(impl, m_vertex_origin[v], m_vertex_normal[v], m_vertex_rays, point_seed(seed, kStreamSunGather + 16, v), dirs,
-                    hits, [&](std::uint32_t tri, float u, float w) { per_vertex[v].push_back(VertexHit{tri, u, w}); });
+                    hits, [&](std::uint32_t tri, float u, float w) { per_vertex[v].push_back(SurfaceHit{tri, u, w}); });
     });
   });
   m_offsets.assign(points.size() + 1, 0);
@@ -210,6 +274,7 @@ void SunBounceGather::evaluate(const Vec3& s, double E_vn_lx, double radius_rad,
   std::vector<double> e_direct(nv, 0.0), e_ind(nv, 0.0), e_prev(nv, 0.0), e_next(nv, 0.0);
   const double inv_n = 1.0 / m_rays, inv_nv = 1.0 / m_vertex_rays;
   const auto& g = impl.geometry;
+  const double eps = m_scene->ray_epsilon_m();
   tbb::task_arena arena(resolve_threads(settings.threads));
   // Which triangles can be sunlit this frame: those within two rings of a mesh vertex that sees the sun
   // (one ray per vertex, disc centre). Stored hits on the others get no shadow ray (E_d = 0): exact unless a
@@ -262,26 +327,19 @@ void SunBounceGather::evaluate(const Vec3& s, double E_vn_lx, double radius_rad,
           }
         });
       }
-      const double eps = m_scene->ray_epsilon_m();
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 64), [&](const tbb::blocked_range<std::size_t>& r) {
-        std::vector<RTCRay> rays;
+        LitHits lit_hits;
         std::uint64_t traced = 0;
         for (std::size_t v = r.begin(); v != r.end(); ++v) {
           double sum = 0.0;
-          for (std::size_t k = m_vertex_offsets[v]; k < m_vertex_offsets[v + 1]; ++k) {
-            const VertexHit& h = m_vertex_hits[k];
-            const double rho = g.triangle_reflectance[h.triangle];
-            if (!settings.exact_vertex_hits) {
-              sum += rho * interpolate(impl, e_direct, h.triangle, h.u, h.v);
-              continue;
-            }
-            const Vec3 fn = impl.face_normal[h.triangle];
-            const double c = glm::dot(fn, s);
-            if (c <= 0.0 || !may_be_lit(h.triangle)) continue;
-            const auto& t = g.triangles[h.triangle];
-            const double u = h.u, w = h.v;
-            const Vec3 x = (1.0 - u - w) * g.positions[t[0]] + u * g.positions[t[1]] + w * g.positions[t[2]];
-            sum += rho * E_vn_lx * c * disc_visibility(impl, x + eps * fn, s, b1, b2, cos_r, settings.disc_samples, rays, traced);
+          const std::span<const SurfaceHit> hits(m_vertex_hits.data() + m_vertex_offsets[v],
+                                                 m_vertex_offsets[v + 1] - m_vertex_offsets[v]);
+          if (!settings.exact_vertex_hits) {
+            for (const SurfaceHit& h : hits)
+              sum += g.triangle_reflectance[h.triangle] * interpolate(impl, e_direct, h.triangle, h.u, h.v);
+          } else {
+            direct_at_hits(impl, hits, s, E_vn_lx, eps, b1, b2, cos_r, settings.disc_samples, may_be_lit, lit_hits, traced);
+            for (std::size_t k = 0; k < hits.size(); ++k) sum += g.triangle_reflectance[hits[k].triangle] * lit_hits.direct[k];
           }
           e_prev[v] = sum * inv_nv;
           e_ind[v] = e_prev[v];
@@ -292,7 +350,7 @@ void SunBounceGather::evaluate(const Vec3& s, double E_vn_lx, double radius_rad,
           for (std::size_t v = r.begin(); v != r.end(); ++v) {
             double sum = 0.0;
             for (std::size_t k = m_vertex_offsets[v]; k < m_vertex_offsets[v + 1]; ++k) {
-              const VertexHit& h = m_vertex_hits[k];
+              const SurfaceHit& h = m_vertex_hits[k];
               sum += g.triangle_reflectance[h.triangle] * interpolate(impl, e_prev, h.triangle, h.u, h.v);
             }
             e_next[v] = sum * inv_nv;
@@ -303,17 +361,16 @@ void SunBounceGather::evaluate(const Vec3& s, double E_vn_lx, double radius_rad,
       }
     }
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points(), 16), [&](const tbb::blocked_range<std::size_t>& r) {
-      std::vector<RTCRay> rays;
+      LitHits lit_hits;
       std::uint64_t traced = 0;
       for (std::size_t p = r.begin(); p != r.end(); ++p) {
+        const std::span<const SurfaceHit> hits(m_hits.data() + m_offsets[p], m_offsets[p + 1] - m_offsets[p]);
+        direct_at_hits(impl, hits, s, E_vn_lx, eps, b1, b2, cos_r, settings.disc_samples, may_be_lit, lit_hits, traced);
         double sum = 0.0;
-        for (std::size_t k = m_offsets[p]; k < m_offsets[p + 1]; ++k) {
-          const Hit& h = m_hits[k];
-          const double c = glm::dot(h.normal, s);
-          double e = m_bounces >= 2 ? interpolate(impl, e_ind, h.triangle, h.u, h.v) : 0.0;
-          if (c > 0.0 && may_be_lit(h.triangle))
-            e += E_vn_lx * c * disc_visibility(impl, h.origin, s, b1, b2, cos_r, settings.disc_samples, rays, traced);
-          sum += h.reflectance * e;
+        for (std::size_t k = 0; k < hits.size(); ++k) {
+          const SurfaceHit& h = hits[k];
+          const double e = (m_bounces >= 2 ? interpolate(impl, e_ind, h.triangle, h.u, h.v) : 0.0) + lit_hits.direct[k];
+          sum += g.triangle_reflectance[h.triangle] * e;
         }
         out[p] = sum * inv_n;
       }

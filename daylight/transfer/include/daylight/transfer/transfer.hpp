@@ -263,7 +263,7 @@ void sun_visibility(const RayScene& scene, std::span<const SamplePoint> points, 
 /// (Cosine-weighted estimator of E = ∫ L cos dω with the hit's radiance L = ρ E/π.) Cost per frame:
 /// stored point hits + stored vertex hits shadow rays (exact_vertex_hits) or + vertices, and (k − 2) ×
 /// stored vertex hits multiply-adds.
-/// Memory: 12 bytes per stored vertex hit, 64 per point hit. bounces = 0 gives 0.
+/// Memory: 12 bytes per stored hit (triangle and barycentrics). bounces = 0 gives 0.
 class SunBounceGather {
  public:
   /// rays, vertex_rays in [1, 1 048 576]; vertex_rays = 0 means the same as rays.
@@ -277,14 +277,7 @@ class SunBounceGather {
                 const SunSettings& settings, std::span<double> out_lx) const;
 
  private:
-  struct Hit {
-    Vec3 origin;   // hit + ε n_h
-    Vec3 normal;   // face normal
-    double reflectance;
-    std::uint32_t triangle;
-    float u, v;
-  };
-  struct VertexHit {
+  struct SurfaceHit {  // position, face normal and reflectance follow from the triangle
     std::uint32_t triangle;
     float u, v;
   };
@@ -293,10 +286,10 @@ class SunBounceGather {
   int m_vertex_rays;
   int m_bounces;
   std::vector<std::size_t> m_offsets;
-  std::vector<Hit> m_hits;
+  std::vector<SurfaceHit> m_hits;
   std::vector<Vec3> m_vertex_origin, m_vertex_normal;
   std::vector<std::size_t> m_vertex_offsets;
-  std::vector<VertexHit> m_vertex_hits;
+  std::vector<SurfaceHit> m_vertex_hits;
   std::vector<Vec3> m_cull_normal;  // per scene vertex, area-weighted (culling test)
   double m_cull_eps = 0.0;
 };
