@@ -244,6 +244,34 @@ TEST(TransferAnalytic, SunInterreflectionAgainstBruteForce) {
   }
 }
 
+TEST(TransferAnalytic, SunInterreflectionRetracedBeyondTheMemoryLimitIsIdentical) {
+  // Over its memory limit the gather traces the points' rays again every frame instead of storing their
+  // hits: the same seeds, the same hits, bit-identical numbers (and with culling of unlit triangles off).
+  dl::SceneGeometry g;
+  add_open_box_inward(g, 2, 2, 1.5, 0.6);
+  const dl::RayScene scene(dl::refine_geometry(g, 0.5));
+  std::vector<dl::SamplePoint> pts{{{1, 1, 1.0}, {0, 0, -1}}, {{0.2, 1, 0.5}, {1, 0, 0}}, {{1.5, 0.5, 0.2}, {0, 0, 1}}};
+  const Vec3 sun = dl::direction_from_horizontal(dl::deg_to_rad(40.0), dl::deg_to_rad(200.0));
+  const dl::SunBounceGather stored(scene, pts, 256, 7, 0, 4, 64);
+  const dl::SunBounceGather retraced(scene, pts, 256, 7, 0, 4, 64, /*point_hit_memory_limit_bytes=*/1.0);
+  EXPECT_TRUE(stored.stores_point_hits());
+  EXPECT_FALSE(retraced.stores_point_hits());
+  std::vector<std::vector<double>> by_cull;
+  for (bool cull : {true, false}) {
+    dl::SunSettings ss;
+    ss.cull_unlit_triangles = cull;
+    std::vector<double> a(pts.size()), b(pts.size());
+    stored.evaluate(sun, 80000.0, 0.00465, ss, a);
+    retraced.evaluate(sun, 80000.0, 0.00465, ss, b);
+    EXPECT_EQ(a, b);
+    for (double v : a) EXPECT_GT(v, 0.0);
+    by_cull.push_back(a);
+  }
+  // Culling skips shadow rays only on triangles that cannot be lit: the same sums (the sun spot here
+  // spans many vertices, the case the culling is exact for; transfer.hpp).
+  EXPECT_EQ(by_cull[0], by_cull[1]);
+}
+
 TEST(TransferAnalytic, ConvergenceIsAtLeastInverseSquareRoot) {
   // A sensor looking at a window-like opening: visibility has edges. RMS error over 12 seeds at N and 16N.
   dl::SceneGeometry g;

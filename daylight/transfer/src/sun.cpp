@@ -198,7 +198,8 @@ void direct_at_hits(const RayScene::Impl& impl, std::span<const Hit> hits, const
 }  // namespace
 
 SunBounceGather::SunBounceGather(const RayScene& scene, std::span<const SamplePoint> points, int rays,
-                                 std::uint64_t seed, int threads, int bounces, int vertex_rays)
+                                 std::uint64_t seed, int threads, int bounces, int vertex_rays,
+                                 double point_hit_memory_limit_bytes)
     : m_scene(&scene), m_rays(rays), m_vertex_rays(vertex_rays == 0 ? rays : vertex_rays), m_bounces(bounces) {
   require_in_range("sun-bounce rays per point", rays, 1, 1 << 20);
   require_in_range("sun-bounce rays per vertex", m_vertex_rays, 1, 1 << 20);
@@ -216,6 +217,19 @@ SunBounceGather::SunBounceGather(const RayScene& scene, std::span<const SamplePo
       n = l > 0.0 ? n / l : Vec3{0.0, 0.0, 1.0};
     }
     m_cull_eps = scene.ray_epsilon_m();
+    // A vertex on a crease lies in the plane of the adjacent surface (the floor's corner vertex on the
+    // wall): its test rays start a step towards the centroids of its triangles, off that plane.
+    std::vector<Vec3> towards(g.positions.size(), Vec3(0.0));
+    for (const auto& tri : g.triangles) {
+      const Vec3 c = (g.positions[tri[0]] + g.positions[tri[1]] + g.positions[tri[2]]) / 3.0;
+      for (auto v : tri) towards[v] += c - g.positions[v];
+    }
+    m_cull_origin.resize(g.positions.size());
+    for (std::size_t v = 0; v < g.positions.size(); ++v) {
+      Vec3 t = towards[v] - glm::dot(towards[v], m_cull_normal[v]) * m_cull_normal[v];
+      const double l = glm::length(t);
+      m_cull_origin[v] = g.positions[v] + (l > 0.0 ? m_cull_eps * t / l : Vec3(0.0));
+    }
   }
   require_in_range("sun bounces", bounces, 0, 64);
   const RayScene::Impl& impl = scene.impl();
@@ -231,16 +245,24 @@ SunBounceGather::SunBounceGather(const RayScene& scene, std::span<const SamplePo
     m_offsets.assign(points.size() + 1, 0);
     return;
   }
+  // The points' hits are stored while they fit the memory limit (at most 12 bytes per ray); beyond it each
+  // frame traces the same rays again (same seeds: the same hits, the same numbers).
+  m_store_point_hits = static_cast<double>(points.size()) * rays * sizeof(SurfaceHit) <= point_hit_memory_limit_bytes;
+  m_seed = seed;
+  m_point_origin.resize(points.size());
+  m_point_normal.resize(points.size());
+  for (std::size_t p = 0; p < points.size(); ++p) {
+    m_point_normal[p] = glm::normalize(points[p].normal);
+    m_point_origin[p] = points[p].position + eps * m_point_normal[p];
+  }
   arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 4), [&](const tbb::blocked_range<std::size_t>& r) {
-      std::vector<Vec3> dirs(static_cast<std::size_t>(rays));
-      std::vector<RTCRayHit> hits;
-      for (std::size_t p = r.begin(); p != r.end(); ++p) {
-        const Vec3 n = glm::normalize(points[p].normal);
-        gather_hits(impl, points[p].position + eps * n, n, rays, point_seed(seed, kStreamSunGather, p), dirs, hits,
-                    [&](std::uint32_t tri, float u, float v) { per_point[p].push_back(SurfaceHit{tri, u, v}); });
-      }
-    });
+    if (m_store_point_hits)
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 4), [&](const tbb::blocked_range<std::size_t>& r) {
+        std::vector<Vec3> dirs(static_cast<std::size_t>(rays));
+        std::vector<RTCRayHit> hits;
+        for (std::size_t p = r.begin(); p != r.end(); ++p) gather_hits(impl, m_point_origin[p], m_point_normal[p], rays, point_seed(seed, kStreamSunGather, p), dirs, hits,
+                      [&](std::uint32_t tri, float u, float v) { per_point[p].push_back(SurfaceHit{tri, u, v}); });
+      });
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, per_vertex.size(), 16), [&](const tbb::blocked_range<std::size_t>& r) {
       std::vector<Vec3> dirs(static_cast<std::size_t>(m_vertex_rays));
       std::vector<RTCRayHit> hits;
@@ -291,7 +313,7 @@ void SunBounceGather::evaluate(const Vec3& s, double E_vn_lx, double radius_rad,
           const Vec3& n = m_cull_normal[v];
           // Both sides: a vertex on a thin wall may face away from the sun with the sunlit side behind it.
           for (double side : {1.0, -1.0})
-            if (!lit[v] && disc_visibility(impl, g.positions[v] + side * m_cull_eps * n, s, b1, b2, cos_r, 1, rays, traced) > 0.0)
+            if (!lit[v] && disc_visibility(impl, m_cull_origin[v] + side * m_cull_eps * n, s, b1, b2, cos_r, 1, rays, traced) > 0.0)
               lit[v] = 1;
         }
       });
@@ -311,6 +333,7 @@ void SunBounceGather::evaluate(const Vec3& s, double E_vn_lx, double radius_rad,
     }
   }
   auto may_be_lit = [&](std::uint32_t tri) { return maybe_lit.empty() || maybe_lit[tri] != 0; };
+
   arena.execute([&] {
     if (m_bounces >= 2) {
       // E_1 at the vertices.
@@ -363,8 +386,19 @@ void SunBounceGather::evaluate(const Vec3& s, double E_vn_lx, double radius_rad,
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points(), 16), [&](const tbb::blocked_range<std::size_t>& r) {
       LitHits lit_hits;
       std::uint64_t traced = 0;
+      std::vector<SurfaceHit> retraced;
+      std::vector<Vec3> dirs(m_store_point_hits ? 0 : static_cast<std::size_t>(m_rays));
+      std::vector<RTCRayHit> rtc_hits;
       for (std::size_t p = r.begin(); p != r.end(); ++p) {
-        const std::span<const SurfaceHit> hits(m_hits.data() + m_offsets[p], m_offsets[p + 1] - m_offsets[p]);
+        std::span<const SurfaceHit> hits;
+        if (m_store_point_hits) {
+          hits = {m_hits.data() + m_offsets[p], m_offsets[p + 1] - m_offsets[p]};
+        } else {
+          retraced.clear();
+          gather_hits(impl, m_point_origin[p], m_point_normal[p], m_rays, point_seed(m_seed, kStreamSunGather, p), dirs,
+                      rtc_hits, [&](std::uint32_t tri, float u, float v) { retraced.push_back(SurfaceHit{tri, u, v}); });
+          hits = retraced;
+        }
         direct_at_hits(impl, hits, s, E_vn_lx, eps, b1, b2, cos_r, settings.disc_samples, may_be_lit, lit_hits, traced);
         double sum = 0.0;
         for (std::size_t k = 0; k < hits.size(); ++k) {

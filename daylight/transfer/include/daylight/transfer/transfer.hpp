@@ -263,12 +263,17 @@ void sun_visibility(const RayScene& scene, std::span<const SamplePoint> points, 
 /// (Cosine-weighted estimator of E = ∫ L cos dω with the hit's radiance L = ρ E/π.) Cost per frame:
 /// stored point hits + stored vertex hits shadow rays (exact_vertex_hits) or + vertices, and (k − 2) ×
 /// stored vertex hits multiply-adds.
-/// Memory: 12 bytes per stored hit (triangle and barycentrics). bounces = 0 gives 0.
+/// Memory: 12 bytes per stored hit (triangle and barycentrics); the points' hits only up to 256 MB
+/// (kPointHitMemoryLimitBytes; beyond, each frame traces them again). bounces = 0 gives 0.
 class SunBounceGather {
  public:
   /// rays, vertex_rays in [1, 1 048 576]; vertex_rays = 0 means the same as rays.
   SunBounceGather(const RayScene& scene, std::span<const SamplePoint> points, int rays, std::uint64_t seed = 7,
-                  int threads = 0, int bounces = 8, int vertex_rays = 0);
+                  int threads = 0, int bounces = 8, int vertex_rays = 0,
+                  double point_hit_memory_limit_bytes = kPointHitMemoryLimitBytes);
+  /// The points' hits are stored up to this many bytes (else re-traced each frame, same results).
+  static constexpr double kPointHitMemoryLimitBytes = 256.0 * 1024 * 1024;
+  bool stores_point_hits() const { return m_store_point_hits; }
   std::size_t points() const { return m_offsets.empty() ? 0 : m_offsets.size() - 1; }
   std::size_t stored_hits() const { return m_hits.size() + m_vertex_hits.size(); }
   int bounces() const { return m_bounces; }
@@ -287,10 +292,14 @@ class SunBounceGather {
   int m_bounces;
   std::vector<std::size_t> m_offsets;
   std::vector<SurfaceHit> m_hits;
+  bool m_store_point_hits = true;
+  std::uint64_t m_seed = 0;
+  std::vector<Vec3> m_point_origin, m_point_normal;
   std::vector<Vec3> m_vertex_origin, m_vertex_normal;
   std::vector<std::size_t> m_vertex_offsets;
   std::vector<SurfaceHit> m_vertex_hits;
   std::vector<Vec3> m_cull_normal;  // per scene vertex, area-weighted (culling test)
+  std::vector<Vec3> m_cull_origin;  // per scene vertex, a step into its triangles (culling test)
   double m_cull_eps = 0.0;
 };
 
