@@ -165,6 +165,8 @@ int run(Options o) {
                     {"definition", "Perez 1993 all-weather distribution scaled to the Perez 1990 diffuse illuminance "
                                    "K_d I_d; sun E_vn = K_b I_b (references/perez.md)"},
                     {"ground_reflectance", o.ground_reflectance},
+                    {"normalisation", o.annual.sky_integration_tolerance > 0.0 ? "adaptive Dv/Lz integral"
+                                                                                : "sky patch quadrature"},
                     {"integration_tolerance", o.annual.sky_integration_tolerance},
                     {"perez_guarded_hours", r.perez_guarded_hours}};
   summary["schedule"] = {{"occupancy", schedule.description}, {"occupied_hours", am.occupied_hours}};
@@ -418,7 +420,8 @@ apps::CommandRun setup_annual(CLI::App& app) {
                  "gather (per-hour gather, slow), none")
       ->capture_default_str();
   app.add_option("--sky-tolerance", o->annual.sky_integration_tolerance,
-                 "Relative tolerance of each hour's sky normalisation integral [1e-14, 0.01]")
+                 "Each hour's sky normalisation Dv/Lz: 0 = the sky patches' own quadrature (within 1e-6 of the "
+                 "adaptive integral), else the relative tolerance of the adaptive integral [1e-14, 0.01]")
       ->capture_default_str();
   app.add_option("--da-threshold", o->annual.da_threshold_lx, "DA, cDA and sDA illuminance threshold, lx (0, 1e5]")
       ->capture_default_str();

@@ -98,6 +98,8 @@ Sky::Sky(const SkySpec& spec, HorizontalAngles sun, double earth_sun_distance_au
     : m_spec(spec), m_sun(sun), m_model(relative_sky_model(spec, sun, earth_sun_distance_au)),
       m_distance_au(earth_sun_distance_au) {
   require_in_range("Earth-sun distance", earth_sun_distance_au, 0.9, 1.1, "AU");
+  if (!(dv_over_lz_sr > 0.0 && std::isfinite(dv_over_lz_sr)))
+    throw InvalidArgument("Dv/Lz = " + format_value(dv_over_lz_sr) + " sr must be positive and finite");
   m_sun.azimuth_rad = wrap_two_pi(sun.azimuth_rad);
   m_sun_dir = direction_from_horizontal(m_sun);
   if (sun_angular_radius == kSunRadiusFromDistance) {
@@ -260,7 +262,23 @@ void SkyProjector::project(const Sky& sky, std::span<double> coefficients, std::
     throw InvalidArgument("SkyProjector::project: scratch size = " + std::to_string(scratch.size()) +
                           " is smaller than the node count " + std::to_string(n));
   const std::span<double> samples = scratch.first(n);
-  sky.extended_sky_luminance_cd_m2(m_quadrature.directions(), samples);
+  const RelativeSkyModel& model = sky.relative_model();
+  const auto dirs = m_quadrature.directions();
+  if (model.separable()) {
+    // Lz·F(cos χ)·Φ(z) with Φ once per row of the rule (the nodes of a row share z); the mirrored
+    // gradation takes |z|, the overcast polynomial its own continuation (sky_models.hpp).
+    const bool mirrored = model.extension() == SkyExtension::MirroredGradation;
+    const Vec3 s = model.model_sun_direction();
+    const double Lz = sky.zenith_luminance_cd_m2();
+    const auto n_phi = static_cast<std::size_t>(m_quadrature.n_phi());
+    for (std::size_t row = 0; row < n; row += n_phi) {
+      const double z = dirs[row].z;
+      const double phi = Lz * model.gradation(mirrored ? std::abs(z) : z);
+      for (std::size_t k = row; k < row + n_phi; ++k) samples[k] = phi * model.indicatrix(glm::dot(dirs[k], s));
+    }
+  } else {
+    sky.extended_sky_luminance_cd_m2(dirs, samples);
+  }
   m_quadrature.project(samples, coefficients);
   if (m_window != sh::Window::None) sh::apply_window(coefficients, bands(), m_window);
 }

@@ -79,15 +79,52 @@ SkyCoefficients SkyBasisProjector::project(const Sky& sky) const {
   if (r.basis == SkyBasis::Patches) {
     r.direct_patches_cd_m2.resize(static_cast<std::size_t>(m_direct.patches().count()));
     r.patch_error_bound_lx = m_direct.project_from_nodes(sky, nodes, r.direct_patches_cd_m2).patch_error_bound_lx;
-    if (m_interreflected) {
-      auto& g = r.interreflected_patches_cd_m2;
-      g.assign(static_cast<std::size_t>(m_interreflected->count()), 0.0);
-      for (std::size_t k = 0; k < m_group_of.size(); ++k)
-        g[static_cast<std::size_t>(m_group_of[k])] += m_direct_omega[k] * r.direct_patches_cd_m2[k];
-      for (std::size_t q = 0; q < g.size(); ++q) g[q] /= m_group_omega[q];
-    }
+    group_patches(r);
   }
   return r;
+}
+
+void SkyBasisProjector::group_patches(SkyCoefficients& r) const {
+  if (!m_interreflected) return;
+  auto& g = r.interreflected_patches_cd_m2;
+  g.assign(static_cast<std::size_t>(m_interreflected->count()), 0.0);
+  for (std::size_t k = 0; k < m_group_of.size(); ++k)
+    g[static_cast<std::size_t>(m_group_of[k])] += m_direct_omega[k] * r.direct_patches_cd_m2[k];
+  for (std::size_t q = 0; q < g.size(); ++q) g[q] /= m_group_omega[q];
+}
+
+SkyBasisProjector::SkyAndCoefficients SkyBasisProjector::make_sky(const SkySpec& spec, HorizontalAngles sun,
+                                                                  double earth_sun_distance_au,
+                                                                  double sun_angular_radius_rad) const {
+  // L/Lz at the nodes and the relative patch means first: their cosine-weighted sum is Dv/Lz, which gives Lz.
+  const RelativeSkyModel model = relative_sky_model(spec, sun, earth_sun_distance_au);
+  std::vector<double> nodes(m_direct.node_count());
+  m_direct.node_relative_luminance(model, nodes);
+  std::vector<double> means(static_cast<std::size_t>(m_direct.patches().count()));
+  const SkyPatchProjector::Result rel = m_direct.project_from_nodes(model, 1.0, nodes, means);
+  SkyAndCoefficients out{Sky(spec, sun, earth_sun_distance_au, sun_angular_radius_rad, rel.horizontal_illuminance_lx),
+                         {}};
+  const Sky& sky = out.sky;
+  const double Lz = sky.zenith_luminance_cd_m2();
+  for (double& v : nodes) v *= Lz;
+  SkyCoefficients& r = out.coefficients;
+  r.sh_cd_m2.resize(static_cast<std::size_t>(m_settings.bands * m_settings.bands));
+  m_sh.project(sky, r.sh_cd_m2);
+  r.ground_luminance_cd_m2 = sky.ground_luminance_cd_m2();
+  r.diffuse_horizontal_lx = sky.horizontal_sky_illuminance_lx();
+  r.sh_error_bound_lx = m_direct.sh_error_bound_from_nodes(nodes, r.sh_cd_m2);
+  const bool sh_ok = r.sh_error_bound_lx <= m_settings.sh_error_target * r.diffuse_horizontal_lx;
+  r.basis = m_settings.mode == SkyBasisMode::Patches ||
+                    (m_settings.mode == SkyBasisMode::Automatic && !sh_ok)
+                ? SkyBasis::Patches
+                : SkyBasis::SphericalHarmonics;
+  if (r.basis == SkyBasis::Patches) {
+    for (double& m : means) m *= Lz;
+    r.direct_patches_cd_m2 = std::move(means);
+    r.patch_error_bound_lx = Lz * rel.patch_error_bound_lx;
+    group_patches(r);
+  }
+  return out;
 }
 
 IlluminanceParts illuminance_parts(const SensorSkyTransfer& t, std::size_t i, const SkyCoefficients& sky,

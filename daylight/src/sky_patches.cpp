@@ -313,8 +313,16 @@ SkyPatchProjector::SkyPatchProjector(const SkyPatches& patches, double node_spac
   }
 }
 
-void SkyPatchProjector::refined_patch(const Sky& sky, int k, const Vec3& sun, double& integral,  // sun: the singular point
-                                      double& abs_dev) const {
+// Per-call buffers of the refined rule (reused by the patches of one projection).
+struct SkyPatchProjector::RefinedScratch {
+  std::vector<double> x1, w1, x2, w2;
+  std::vector<double> r1, z1, phi1;  // per axis-1 node: horizontal radius, z, gradation
+  std::vector<double> sa, ca;        // per axis-2 node: sin and cos of the azimuth
+  std::vector<double> weights, values;
+};
+
+SkyPatchProjector::RefinedSums SkyPatchProjector::refined_patch(const RelativeSkyModel& model, double scale, int k,
+                                                                const Vec3& sun, RefinedScratch& q) const {
   const auto& p = m_patches.patch(k);
   const bool cap = k == m_patches.count() - 1;
   const HorizontalAngles s = horizontal_from_direction(sun);
@@ -349,61 +357,85 @@ void SkyPatchProjector::refined_patch(const Sky& sky, int k, const Vec3& sun, do
     const auto& r = pc.graded >= 0 ? (axis == 1 ? g1 : g2) : (axis == 1 ? u1 : u2);
     piece_nodes(pc, r.first, r.second, x, w);
   };
-  std::vector<double> x1, w1, x2, w2;
-  std::vector<Vec3> dirs;
-  std::vector<double> weights, values;
+  // Tensor rules: the direction (r sin A, r cos A, z) from per-axis factors, the gradation per axis-1 node
+  // for the separable models (RelativeSkyModel::separable), the indicatrix per node.
+  const bool separable = model.separable();
+  const Vec3 s_dir = model.model_sun_direction();
+  q.weights.clear();
+  q.values.clear();
+  CompensatedSum sum, omega, cos_sum;
   for (const Piece& a : ax1) {
-    nodes(a, 1, x1, w1);
+    nodes(a, 1, q.x1, q.w1);
+    const std::size_t n1 = q.x1.size();
+    q.r1.resize(n1);
+    q.z1.resize(n1);
+    q.phi1.resize(n1);
+    for (std::size_t i = 0; i < n1; ++i) {
+      if (cap) {
+        const double z = 1.0 - q.x1[i] * q.x1[i];
+        q.z1[i] = z;
+        q.r1[i] = safe_sqrt(1.0 - z * z);
+        q.w1[i] *= 2.0 * q.x1[i];  // dω = 2u du dA
+      } else {
+        q.z1[i] = std::sin(q.x1[i]);
+        q.r1[i] = std::cos(q.x1[i]);
+        q.w1[i] *= q.r1[i];  // dω = cos h dh dA
+      }
+      q.phi1[i] = separable ? model.gradation(q.z1[i]) : 1.0;
+    }
     for (const Piece& b : ax2) {
-      nodes(b, 2, x2, w2);
-      for (std::size_t i = 0; i < x1.size(); ++i)
-        for (std::size_t j = 0; j < x2.size(); ++j) {
-          if (cap) {
-            dirs.push_back(direction_za(1.0 - x1[i] * x1[i], x2[j]));
-            weights.push_back(w1[i] * 2.0 * x1[i] * w2[j]);
-          } else {
-            dirs.push_back(direction_from_horizontal(x1[i], x2[j]));
-            weights.push_back(w1[i] * std::cos(x1[i]) * w2[j]);
-          }
+      nodes(b, 2, q.x2, q.w2);
+      const std::size_t n2 = q.x2.size();
+      q.sa.resize(n2);
+      q.ca.resize(n2);
+      for (std::size_t j = 0; j < n2; ++j) {
+        q.sa[j] = std::sin(q.x2[j]);
+        q.ca[j] = std::cos(q.x2[j]);
+      }
+      for (std::size_t i = 0; i < n1; ++i) {
+        CompensatedSum row_sum, row_omega;
+        for (std::size_t j = 0; j < n2; ++j) {
+          const Vec3 d{q.r1[i] * q.sa[j], q.r1[i] * q.ca[j], q.z1[i]};
+          const double v = scale * (separable ? q.phi1[i] * model.indicatrix(glm::dot(d, s_dir))
+                                              : model.extended_relative_luminance(d));
+          const double w = q.w1[i] * q.w2[j];
+          q.weights.push_back(w);
+          q.values.push_back(v);
+          row_sum += w * v;
+          row_omega += w;
         }
+        sum += row_sum.value();
+        omega += row_omega.value();
+        cos_sum += q.z1[i] * row_sum.value();
+      }
     }
   }
-  values.resize(dirs.size());
-  const RelativeSkyModel& model = sky.relative_model();
-  if (model.separable()) {
-    const double Lz = sky.zenith_luminance_cd_m2();
-    const Vec3 s_dir = model.model_sun_direction();
-    for (std::size_t i = 0; i < dirs.size(); ++i)
-      values[i] = Lz * model.indicatrix(glm::dot(dirs[i], s_dir)) * model.gradation(dirs[i].z);
-  } else {
-    sky.extended_sky_luminance_cd_m2(dirs, values);
-  }
-  CompensatedSum sum, omega;
-  for (std::size_t i = 0; i < dirs.size(); ++i) {
-    sum += weights[i] * values[i];
-    omega += weights[i];
-  }
-  // Normalised by the rule's own solid angle, so a constant sky is exact; integral rescaled to Ω_p.
+  // Normalised by the rule's own solid angle, so a constant sky is exact; integrals rescaled to Ω_p.
+  RefinedSums r;
   const double mean = sum.value() / omega.value();
-  integral = mean * p.solid_angle_sr;
-  abs_dev = 0.0;
-  for (std::size_t i = 0; i < dirs.size(); ++i) abs_dev += weights[i] * std::abs(values[i] - mean);
+  r.integral = mean * p.solid_angle_sr;
+  r.cos_integral = cos_sum.value() / omega.value() * p.solid_angle_sr;
+  for (std::size_t i = 0; i < q.values.size(); ++i) r.abs_dev += q.weights[i] * std::abs(q.values[i] - mean);
+  return r;
+}
+
+void SkyPatchProjector::node_relative_luminance(const RelativeSkyModel& model, std::span<double> values) const {
+  if (values.size() < m_dir.size()) throw InvalidArgument("SkyPatchProjector: node span too small");
+  if (!model.separable()) {
+    model.extended_relative_luminance(m_dir, values);
+    return;
+  }
+  // L/Lz = F(cos χ) · Φ(z): Φ once per distinct node altitude, F per node.
+  std::vector<double> phi(m_node_z.size());
+  for (std::size_t i = 0; i < m_node_z.size(); ++i) phi[i] = model.gradation(m_node_z[i]);
+  const Vec3 s = model.model_sun_direction();
+  for (std::size_t i = 0; i < m_dir.size(); ++i) values[i] = phi[m_node_zi[i]] * model.indicatrix(glm::dot(m_dir[i], s));
 }
 
 void SkyPatchProjector::node_luminance(const Sky& sky, std::span<double> values) const {
-  if (values.size() < m_dir.size()) throw InvalidArgument("SkyPatchProjector: node span too small");
-  const RelativeSkyModel& model = sky.relative_model();
-  if (!model.separable()) {
-    sky.extended_sky_luminance_cd_m2(m_dir, values);
-    return;
-  }
-  // L = Lz · F(cos χ) · Φ(z): Φ once per distinct node altitude, F per node.
+  node_relative_luminance(sky.relative_model(), values);
   const double Lz = sky.zenith_luminance_cd_m2();
-  std::vector<double> phi(m_node_z.size());
-  for (std::size_t i = 0; i < m_node_z.size(); ++i) phi[i] = Lz * model.gradation(m_node_z[i]);
-  const Vec3 s = model.model_sun_direction();
-  for (std::size_t i = 0; i < m_dir.size(); ++i)
-    values[i] = phi[m_node_zi[i]] * model.indicatrix(glm::dot(m_dir[i], s));
+  for (std::size_t i = 0; i < m_dir.size(); ++i) values[i] *= Lz;
 }
 
 SkyPatchProjector::Result SkyPatchProjector::project(const Sky& sky, std::span<double> out) const {
@@ -414,13 +446,20 @@ SkyPatchProjector::Result SkyPatchProjector::project(const Sky& sky, std::span<d
 
 SkyPatchProjector::Result SkyPatchProjector::project_from_nodes(const Sky& sky, std::span<const double> values,
                                                                 std::span<double> out) const {
+  return project_from_nodes(sky.relative_model(), sky.zenith_luminance_cd_m2(), values, out);
+}
+
+SkyPatchProjector::Result SkyPatchProjector::project_from_nodes(const RelativeSkyModel& model, double scale,
+                                                                std::span<const double> values,
+                                                                std::span<double> out) const {
   const int count = m_patches.count();
   if (out.size() < static_cast<std::size_t>(count)) throw InvalidArgument("SkyPatchProjector: output span too small");
-  const Vec3 sun = sky.relative_model().model_sun_direction(), antisun = -sun;
-  // A patch is refined when the sun lies within refine_radius row heights of its nearest point: the
-  // centre distance minus the patch's half diagonal (an over-estimate of the distance, so conservative).
+  if (values.size() < m_dir.size()) throw InvalidArgument("SkyPatchProjector: node span too small");
+  const Vec3 sun = model.model_sun_direction(), antisun = -sun;
   Result r;
+  RefinedScratch scratch;
   double abs_dev_total = 0.0;
+  CompensatedSum horizontal;
   for (int k = 0; k < count; ++k) {
     const auto& p = m_patches.patch(k);
     const std::size_t b = m_offset[static_cast<std::size_t>(k)], e = m_offset[static_cast<std::size_t>(k) + 1];
@@ -434,22 +473,26 @@ SkyPatchProjector::Result SkyPatchProjector::project_from_nodes(const Sky& sky, 
       else if (-c > limit) singular = &antisun;
     }
     if (singular) {
-      double integral = 0.0, dev = 0.0;
-      refined_patch(sky, k, *singular, integral, dev);
-      out[static_cast<std::size_t>(k)] = integral / p.solid_angle_sr;
-      abs_dev_total += dev;
+      const RefinedSums rs = refined_patch(model, scale, k, *singular, scratch);
+      out[static_cast<std::size_t>(k)] = rs.integral / p.solid_angle_sr;
+      horizontal += rs.cos_integral;
+      abs_dev_total += rs.abs_dev;
     } else {
-      double integral = 0.0, omega = 0.0;
+      double integral = 0.0, omega = 0.0, cos_integral = 0.0;
       for (std::size_t i = b; i < e; ++i) {
-        integral += m_weight[i] * values[i];
+        const double wv = m_weight[i] * values[i];
+        integral += wv;
+        cos_integral += wv * m_dir[i].z;
         omega += m_weight[i];
       }
       const double mean = integral / omega;  // the rule's own Ω: a constant sky is exact
       out[static_cast<std::size_t>(k)] = mean;
+      horizontal += cos_integral / omega * p.solid_angle_sr;
       for (std::size_t i = b; i < e; ++i) abs_dev_total += m_weight[i] * std::abs(values[i] - mean);
     }
   }
   r.patch_error_bound_lx = 0.5 * abs_dev_total;
+  r.horizontal_illuminance_lx = horizontal.value();
   return r;
 }
 

@@ -1,12 +1,17 @@
 // What the Perez sky costs in an annual run: for every daylight hour of the Chicago TMY3 file
 // (references/weather/), building the hour's dl::Sky (Perez conditions + the adaptive Dv/Lz integral) and
 // evaluating its extended relative luminance at the nodes of a SkyProjector quadrature, against the CIE
-// type-12 sky at the same suns; plus the guard flags the year raised. Prints a Markdown table; asserts
-// nothing.
+// type-12 sky at the same suns; plus the guard flags the year raised. Then the annual run's per-hour sky
+// work at the default SkyBasisSettings: the adaptive Dv/Lz (annual default tolerance 1e-4 before) +
+// SkyBasisProjector::project, against SkyBasisProjector::make_sky (Dv/Lz from the patch quadrature, one
+// node evaluation), with make_sky's Dv/Lz error against the adaptive integral at 1e-11. Prints Markdown
+// tables; asserts nothing.
 //
 // Usage: bench_perez_bench [--quick]   (--quick: every 10th hour)
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <string>
@@ -14,6 +19,7 @@
 
 #include "apps/weather.hpp"
 #include "daylight/sky.hpp"
+#include "daylight/sky_basis.hpp"
 #include "daylight/sun.hpp"
 
 using namespace dl;
@@ -75,5 +81,42 @@ int main(int argc, char** argv) {
   }
   std::printf("\nPerez guards over the year: b >= 0 clamped %d, negative factor clamped %d, degenerate %d (of %zu hours)\n",
               clamped_b, negative, degenerate, hours.size());
+
+  // The annual run's sky per hour: old path vs make_sky; Dv/Lz errors against a tight adaptive reference.
+  const SkyBasisProjector basis{SkyBasisSettings{}};
+  double old_s = 0.0, new_s = 0.0, max_rel = 0.0, sum_rel = 0.0, max_rel_old = 0.0, max_patch_rel = 0.0;
+  for (const Hour& h : hours) {
+    SkySpec spec;
+    spec.model = SkyModelKind::Perez;
+    spec.perez = h.in;
+    spec.integration_tolerance = 1e-4;
+    const double t0 = cpu_seconds();
+    const Sky old_sky(spec, h.pos.apparent(), h.pos.earth_sun_distance_au, h.pos.angular_radius_rad);
+    const SkyCoefficients old_c = basis.project(old_sky);
+    const double t1 = cpu_seconds();
+    const auto made = basis.make_sky(spec, h.pos.apparent(), h.pos.earth_sun_distance_au, h.pos.angular_radius_rad);
+    const double t2 = cpu_seconds();
+    old_s += t1 - t0;
+    new_s += t2 - t1;
+    spec.integration_tolerance = 1e-11;
+    const double ref = diffuse_to_zenith_ratio_sr(relative_sky_model(spec, h.pos.apparent(), h.pos.earth_sun_distance_au), 1e-11);
+    const double rel = std::abs(made.sky.diffuse_to_zenith_ratio_sr() / ref - 1.0);
+    max_rel = std::max(max_rel, rel);
+    sum_rel += rel;
+    max_rel_old = std::max(max_rel_old, std::abs(old_sky.diffuse_to_zenith_ratio_sr() / ref - 1.0));
+    const auto& a = old_c.direct_patches_cd_m2;
+    const auto& b = made.coefficients.direct_patches_cd_m2;
+    for (std::size_t k = 0; k < std::min(a.size(), b.size()); ++k)
+      if (a[k] > 0.0) max_patch_rel = std::max(max_patch_rel, std::abs(b[k] / a[k] - 1.0));
+  }
+  const double n = static_cast<double>(hours.size());
+  std::printf("\n| annual sky per hour (default SkyBasisSettings) | µs CPU each | Dv/Lz vs adaptive 1e-11: max | mean |\n");
+  std::printf("|---|---:|---:|---:|\n");
+  std::printf("| Sky (adaptive Dv/Lz, tolerance 1e-4) + SkyBasisProjector::project | %.0f | %.2g | |\n", 1e6 * old_s / n,
+              max_rel_old);
+  std::printf("| SkyBasisProjector::make_sky (patch quadrature Dv/Lz) | %.0f | %.2g | %.2g |\n", 1e6 * new_s / n, max_rel,
+              sum_rel / n);
+  std::printf("\nPatch means, make_sky vs the old path: max relative difference %.2g (their Lz differ by the Dv/Lz "
+              "difference)\n", max_patch_rel);
   return 0;
 }

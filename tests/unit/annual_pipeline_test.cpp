@@ -161,9 +161,9 @@ TEST(AnnualPipeline, BlockedProductEqualsThePerPointEvaluation) {
     dl::SkySpec spec;
     spec.model = dl::SkyModelKind::Perez;
     spec.perez = in.hours[h].perez;
-    spec.integration_tolerance = in.annual.sky_integration_tolerance;
-    const dl::Sky sky(spec, pos.apparent(), pos.earth_sun_distance_au, pos.angular_radius_rad);
-    const auto c = basis.project(sky);
+    const auto made = basis.make_sky(spec, pos.apparent(), pos.earth_sun_distance_au, pos.angular_radius_rad);
+    const dl::Sky& sky = made.sky;
+    const auto& c = made.coefficients;
     std::vector<double> vis(in.points.size(), 0.0);
     if (sky.has_sun()) dl::sun_visibility(*transfer.scene, in.points, sky.sun_direction(), sky.sun_angular_radius_rad(), ss, vis);
     for (std::size_t i = 0; i < in.points.size(); ++i) {

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <random>
+#include <set>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -11,6 +12,7 @@
 #include "../support/sky_test_models.hpp"
 
 #include "daylight/error.hpp"
+#include "daylight/sky_basis.hpp"
 #include "daylight/sh.hpp"
 #include "daylight/sky.hpp"
 #include "daylight/sky_patches.hpp"
@@ -25,6 +27,7 @@ constexpr double kCoefficientTol = 1e-10;       // unshadowed coefficients vs cl
 constexpr double kBruteForceCoefficientTol = 2e-6;  // vs a 1200 × 1200 midpoint rule (its own error)
 constexpr double kPatchMeanRel = 2e-5;           // default rule vs a converged rule, relative, every patch
 constexpr double kSkyIntegralRel = 1e-6;         // Σ Ω L̄ vs the adaptive polar integral, relative
+constexpr double kDvOverLzRel = 1e-6;            // Dv/Lz of the patch quadrature vs the adaptive integral, relative
 constexpr double kOvercastRel = 1e-7;            // patch means of the CIE overcast sky vs closed form, relative
 
 Sky make_test_sky(const sky_test::ModelCase& m, double altitude_deg, double azimuth_deg) {
@@ -198,6 +201,60 @@ TEST(SkyPatches, PatchMeansIntegrateToTheSkyForEveryModelAndSun) {
                                        [&](const Vec3& w) { return sky.extended_sky_luminance_cd_m2(w); }, opt);
       EXPECT_NEAR(sum / ref.value, 1.0, kSkyIntegralRel) << sky.model_name() << " h=" << alt;
     }
+}
+
+TEST(SkyPatches, HorizontalIntegralOfTheRelativeSkyIsItsDiffuseToZenithRatio) {
+  // Result::horizontal_illuminance_lx of L/Lz (scale 1) = ∫ (L/Lz) cos Z dω = Dv/Lz, the reference the
+  // adaptive integral at 1e-11 (diffuse_to_zenith_ratio_sr); the scaled form gives Lz × the same.
+  const SkyPatches p(4);
+  const SkyPatchProjector proj(p);
+  std::vector<double> nodes(proj.node_count()), mean(static_cast<std::size_t>(p.count()));
+  for (const auto& m : sky_test::all_models())
+    for (double alt : {0.0, 3.0, 15.0, 37.0, 60.0, 86.0, 90.0}) {
+      const Sky sky = make_test_sky(m, alt, 157.0);
+      const RelativeSkyModel& model = sky.relative_model();
+      proj.node_relative_luminance(model, nodes);
+      const double ratio = proj.project_from_nodes(model, 1.0, nodes, mean).horizontal_illuminance_lx;
+      const double ref = diffuse_to_zenith_ratio_sr(model, 1e-11);
+      EXPECT_NEAR(ratio / ref, 1.0, kDvOverLzRel) << sky.model_name() << " h=" << alt;
+      EXPECT_NEAR(proj.project(sky, mean).horizontal_illuminance_lx / (sky.zenith_luminance_cd_m2() * ref), 1.0,
+                  kDvOverLzRel) << sky.model_name() << " h=" << alt;
+    }
+}
+
+TEST(SkyPatches, PerezSkiesNormalisedByThePatchQuadratureMatchTheAdaptiveIntegral) {
+  // SkyBasisProjector::make_sky: Dv/Lz from the fine patches instead of the adaptive integral. Perez skies of
+  // every clearness bin (I_b, I_d pairs from overcast to very clear) at low to high suns; the sky keeps the
+  // given Dv exactly and its Lz is Dv over that ratio.
+  const SkyBasisProjector basis(SkyBasisSettings{});
+  const std::pair<double, double> irradiance_W_m2[] = {{0.0, 80.0},    {20.0, 150.0}, {150.0, 200.0}, {300.0, 180.0},
+                                                        {500.0, 150.0}, {700.0, 110.0}, {850.0, 70.0},  {900.0, 30.0}};
+  std::set<int> bins;
+  for (const auto& [Ib, Id] : irradiance_W_m2)
+    for (double alt : {0.5, 2.0, 6.0, 15.0, 30.0, 50.0, 72.0}) {
+      SkySpec spec;
+      spec.model = SkyModelKind::Perez;
+      spec.perez.direct_normal_irradiance_W_m2 = Ib;
+      spec.perez.diffuse_horizontal_irradiance_W_m2 = Id;
+      spec.perez.dew_point_c = 8.0;
+      spec.perez.day_of_year = 172;
+      spec.integration_tolerance = 1e-11;
+      const auto sun = sky_test::sun_deg(alt, 203.0);
+      const Sky reference(spec, sun);
+      const auto made = basis.make_sky(spec, sun);
+      bins.insert(reference.perez()->bin);
+      EXPECT_NEAR(made.sky.diffuse_to_zenith_ratio_sr() / reference.diffuse_to_zenith_ratio_sr(), 1.0, kDvOverLzRel)
+          << "I_b=" << Ib << " I_d=" << Id << " h=" << alt << " bin " << reference.perez()->bin;
+      EXPECT_EQ(made.sky.horizontal_sky_illuminance_lx(), reference.horizontal_sky_illuminance_lx());
+      EXPECT_NEAR(made.sky.zenith_luminance_cd_m2() / reference.zenith_luminance_cd_m2(), 1.0, kDvOverLzRel);
+      // The coefficients are those of project() on the made sky.
+      const SkyCoefficients c = basis.project(made.sky);
+      ASSERT_EQ(c.basis, made.coefficients.basis);
+      for (std::size_t k = 0; k < c.direct_patches_cd_m2.size(); ++k)
+        EXPECT_NEAR(made.coefficients.direct_patches_cd_m2[k], c.direct_patches_cd_m2[k],
+                    1e-12 * c.direct_patches_cd_m2[k]);
+    }
+  EXPECT_GE(bins.size(), 6u) << "the cases should span most clearness bins";
 }
 
 TEST(SkyPatches, DefaultPatchMeansMatchAConvergedRule) {

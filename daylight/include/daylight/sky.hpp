@@ -14,7 +14,8 @@
 // FromDiffuseIlluminance path, Lz = Dv / (Dv/Lz)), and the sun's E_vn is the Perez 1990 direct
 // illuminance K_b·I_b (as SunIlluminanceModel::User would give it). Sky::perez() reports the conditions.
 //
-// Cost: the constructor integrates Dv/Lz once (adaptive, see SkySpec::integration_tolerance);
+// Cost: the constructor integrates Dv/Lz once (adaptive, see SkySpec::integration_tolerance; ~0.3 ms for a
+// Perez sky) unless the caller gives it (a table, or SkyBasisProjector::make_sky's patch quadrature);
 // luminance evaluation is a few exp/atan2 calls; SkyProjector::project is one evaluation per quadrature
 // node plus one matrix–vector product.
 
@@ -88,6 +89,12 @@ class Sky {
   /// Throws InvalidArgument for an invalid spec or angles.
   Sky(const SkySpec& spec, HorizontalAngles sun, double earth_sun_distance_au = 1.0,
       double sun_angular_radius_rad = kSunRadiusFromDistance);
+  /// As above with Dv/Lz [sr] given instead of integrated adaptively: the caller's own value of
+  /// ∫_{z≥0} (L/Lz) cos Z dω for relative_sky_model(spec, sun, earth_sun_distance_au) — a table
+  /// (SkySeries) or a quadrature it evaluates anyway (SkyBasisProjector::make_sky). dv_over_lz_sr > 0 and
+  /// finite; InvalidArgument otherwise. Its accuracy is the caller's to state.
+  Sky(const SkySpec& spec, HorizontalAngles sun, double earth_sun_distance_au, double sun_angular_radius_rad,
+      double dv_over_lz_sr);
 
   /// Luminance seen in direction unit_dir: the sky above the horizon (z ≥ 0), the uniform ground L_g
   /// below. The sun disc is not included (see sun_disc_luminance_cd_m2).
@@ -130,12 +137,7 @@ class Sky {
   const PerezConditions* perez() const { return m_perez ? &*m_perez : nullptr; }
   std::string model_name() const { return sky_model_name(m_spec.model, m_spec.cie_type); }
 
-  friend class SkySeries;
-
  private:
-  /// As the public constructor, with Dv/Lz given (SkySeries) instead of integrated.
-  Sky(const SkySpec& spec, HorizontalAngles sun, double earth_sun_distance_au, double sun_angular_radius_rad,
-      double dv_over_lz_sr);
   void init(double dv_over_lz_sr);
 
   SkySpec m_spec;

@@ -78,10 +78,24 @@ class SkyBasisProjector {
   const SkyBasisSettings& settings() const { return m_settings; }
   /// Which basis a sky calls for under the settings' mode (SH bound for Automatic) and its coefficients.
   SkyCoefficients project(const Sky& sky) const;
+  /// The sky of `spec` for this sun (arguments as Sky's constructor) and its coefficients in one pass: Dv/Lz
+  /// from the fine patches' own quadrature of L/Lz (SkyPatchProjector::Result::horizontal_illuminance_lx)
+  /// instead of Sky's adaptive integral, and one evaluation of the relative sky at the nodes for Dv/Lz,
+  /// the SH bound and the patch means (the patch means always computed, as Dv/Lz needs them). Measured on
+  /// the 4 703 daylit hours of the Chicago TMY3 year at the default settings: Dv/Lz within 1e-6 relative
+  /// of the adaptive integral (bench_perez_bench; tests/unit/sky_patches_test.cpp guards it).
+  struct SkyAndCoefficients {
+    Sky sky;
+    SkyCoefficients coefficients;
+  };
+  SkyAndCoefficients make_sky(const SkySpec& spec, HorizontalAngles sun, double earth_sun_distance_au = 1.0,
+                              double sun_angular_radius_rad = Sky::kSunRadiusFromDistance) const;
   /// The SH bound alone, B_SH [lx], and whether SH meets the target (the choice project() makes).
   bool sh_meets_target(const Sky& sky, double* sh_error_bound_lx = nullptr) const;
 
  private:
+  void group_patches(SkyCoefficients& r) const;  // interreflected patch means from the direct ones
+
   SkyBasisSettings m_settings;
   SkyProjector m_sh;
   SkyPatchProjector m_direct;

@@ -30,6 +30,7 @@
 namespace dl {
 
 class Sky;
+class RelativeSkyModel;
 
 class SkyPatches {
  public:
@@ -105,6 +106,10 @@ class SkyPatchProjector {
 
   struct Result {
     double patch_error_bound_lx = 0.0;  ///< ½ ∫ |L − L̄_p(ω)| dω: bounds |ΔE| of the patch representation
+    /// ∫_{z≥0} L cos Z dω by the same rules (each patch's normalised by its Ω_p, as its mean is): the
+    /// unobstructed horizontal sky illuminance [lx]; of L/Lz (scale 1), Dv/Lz [sr]. Measured against the
+    /// adaptive integral: tests/unit/sky_patches_test.cpp, bench_perez_bench.
+    double horizontal_illuminance_lx = 0.0;
   };
   /// Mean luminance of every patch into out (size patches().count()) [cd/m²].
   Result project(const Sky& sky, std::span<double> out_cd_m2) const;
@@ -114,6 +119,12 @@ class SkyPatchProjector {
   std::size_t node_count() const { return m_dir.size(); }
   void node_luminance(const Sky& sky, std::span<double> values_cd_m2) const;
   Result project_from_nodes(const Sky& sky, std::span<const double> values_cd_m2, std::span<double> out_cd_m2) const;
+  /// The same for a relative model alone: L/Lz at the base nodes, and the patch means of scale·L/Lz from
+  /// node values of scale·L/Lz (the refined patches evaluate the model themselves and scale it). Scale 1
+  /// gives relative means and Result::horizontal_illuminance_lx = Dv/Lz [sr], before any Lz is known.
+  void node_relative_luminance(const RelativeSkyModel& model, std::span<double> values) const;
+  Result project_from_nodes(const RelativeSkyModel& model, double scale, std::span<const double> values,
+                            std::span<double> out) const;
   double sh_error_bound_from_nodes(std::span<const double> values_cd_m2, std::span<const double> coefficients_cd_m2) const;
 
   /// ∫_{z≥0} |L(ω) − L_SH(ω)| dω [lx]: bounds the error of an SH expansion of the sky (coefficients,
@@ -125,7 +136,14 @@ class SkyPatchProjector {
   void tabulate_sh(int bands);
 
  private:
-  void refined_patch(const Sky& sky, int k, const Vec3& sun, double& integral, double& abs_dev_est) const;
+  struct RefinedScratch;
+  struct RefinedSums {
+    double integral = 0.0;         // ∫_p scale·L/Lz dω
+    double cos_integral = 0.0;     // ∫_p scale·(L/Lz) cos Z dω
+    double abs_dev = 0.0;          // ∫_p |L − mean| dω (estimate)
+  };
+  RefinedSums refined_patch(const RelativeSkyModel& model, double scale, int k, const Vec3& singular,
+                            RefinedScratch& scratch) const;
 
   SkyPatches m_patches;
   double m_refine_radius;

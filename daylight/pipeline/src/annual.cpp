@@ -12,6 +12,7 @@
 #include <ctime>
 #include <memory>
 #include <stdexcept>
+#include <optional>
 #include <thread>
 
 #include <tbb/blocked_range.h>
@@ -97,7 +98,7 @@ SunBounceMethod parse_sun_bounce_method(std::string_view text) {
 }
 
 void AnnualSettings::validate() const {
-  require_in_range("--sky-tolerance", sky_integration_tolerance, 1e-14, 1e-2);
+  if (sky_integration_tolerance != 0.0) require_in_range("--sky-tolerance", sky_integration_tolerance, 1e-14, 1e-2);
   require_in_range("--da-threshold", da_threshold_lx, 1e-6, 1e5, "lx");
   require_in_range("--sda-fraction", sda_min_da_pct, 0.0, 100.0, "%");
   require_in_range("--ase-threshold", ase_threshold_lx, 1e-6, 1e5, "lx");
@@ -153,7 +154,9 @@ Sky annual_hour_sky(const AnnualInput& in, std::size_t hour) {
   SkySpec spec;
   spec.model = SkyModelKind::Perez;
   spec.ground_reflectance = in.ground_reflectance;
-  spec.integration_tolerance = in.annual.sky_integration_tolerance;
+  // The adaptive integral here (no projector at hand): with the default quadrature normalisation of the
+  // run (tolerance 0) at the Sky default tolerance, within 1e-6 of the run's Dv/Lz (sky_basis.hpp).
+  if (in.annual.sky_integration_tolerance > 0.0) spec.integration_tolerance = in.annual.sky_integration_tolerance;
   spec.perez = in.hours[hour].perez;
   return Sky(spec, p.apparent(), p.earth_sun_distance_au, p.angular_radius_rad);
 }
@@ -271,7 +274,8 @@ AnnualResult run_annual(const AnnualInput& in, const std::function<bool(double)>
   SkySpec spec;
   spec.model = SkyModelKind::Perez;
   spec.ground_reflectance = in.ground_reflectance;
-  spec.integration_tolerance = in.annual.sky_integration_tolerance;
+  const bool adaptive_sky = in.annual.sky_integration_tolerance > 0.0;
+  if (adaptive_sky) spec.integration_tolerance = in.annual.sky_integration_tolerance;
   const SunBounceMethod sun_bounce =
       bounce && scene.any_reflectance() ? in.annual.sun_bounce : SunBounceMethod::None;
   std::unique_ptr<SunBounceGather> gather;
@@ -308,10 +312,20 @@ AnnualResult run_annual(const AnnualInput& in, const std::function<bool(double)>
           double c = thread_cpu_s();
           SkySpec hs = spec;
           hs.perez = in.hours[slot.hour].perez;
-          const Sky sky(hs, p.apparent(), p.earth_sun_distance_au, p.angular_radius_rad);
+          // Default: the sky normalised by the projector's own patch quadrature, built and projected in one
+          // pass (all of it counted as projection); else the adaptive Dv/Lz integral, then the projection.
+          std::optional<Sky> adaptive;
+          if (adaptive_sky) adaptive.emplace(hs, p.apparent(), p.earth_sun_distance_au, p.angular_radius_rad);
           double c1 = thread_cpu_s();
           slot.sky_s = c1 - c;
-          slot.sky = basis.project(sky);
+          std::optional<SkyBasisProjector::SkyAndCoefficients> made;
+          if (adaptive) {
+            slot.sky = basis.project(*adaptive);
+          } else {
+            made.emplace(basis.make_sky(hs, p.apparent(), p.earth_sun_distance_au, p.angular_radius_rad));
+            slot.sky = std::move(made->coefficients);
+          }
+          const Sky& sky = adaptive ? *adaptive : made->sky;
           c = thread_cpu_s();
           slot.projection_s = c - c1;
           AnnualHourInfo& info = r.hour_info[slot.hour];

@@ -72,10 +72,11 @@ SunBounceMethod parse_sun_bounce_method(std::string_view text);  ///< InvalidArg
 
 /// What the annual run computes and how (the transfer and sky basis come from StudySettings).
 struct AnnualSettings {
-  /// Relative tolerance of each hour's Dv/Lz integral (SkySpec::integration_tolerance), [1e-14, 1e-2].
-  /// 1e-4 gives Dv/Lz within 7e-7 (sky.hpp) at 60 % of the cost of 1e-5; measured on the Chicago year in
-  /// the side-lit room, the hourly illuminance moves by at most 3e-6 relative (mean 5e-9) against 1e-5.
-  double sky_integration_tolerance = 1e-4;
+  /// Each hour's Dv/Lz: 0 (default) = the fine sky patches' own quadrature, computed with the projection
+  /// (SkyBasisProjector::make_sky; on the Chicago year within 1e-6 relative of the adaptive integral at
+  /// ~1/20 of its cost); else the relative tolerance of the adaptive integral (SkySpec::integration_tolerance),
+  /// [1e-14, 1e-2] (1e-4 gives Dv/Lz within 7e-7, sky.hpp).
+  double sky_integration_tolerance = 0.0;
   SunBounceMethod sun_bounce = SunBounceMethod::Patches;
   double da_threshold_lx = 300.0;   ///< DA, cDA and sDA threshold X [lx], (0, 1e5]
   double sda_min_da_pct = 50.0;     ///< sDA: area with DA ≥ this [%], [0, 100]
@@ -144,8 +145,8 @@ struct AnnualAreaMetrics {
 /// CPU seconds per part of the work (summed over threads) and wall seconds.
 struct AnnualTimings {
   double transfer_wall_s = 0.0, transfer_cpu_s = 0.0;
-  double sky_cpu_s = 0.0;         ///< building the hours' dl::Sky (Perez conditions + Dv/Lz integral)
-  double projection_cpu_s = 0.0;  ///< SkyBasisProjector::project
+  double sky_cpu_s = 0.0;         ///< the hours' dl::Sky with the adaptive Dv/Lz (0 with the default quadrature)
+  double projection_cpu_s = 0.0;  ///< SkyBasisProjector::make_sky (sky + projection), or ::project
   double sun_cpu_s = 0.0;         ///< solar positions + direct-sun visibility rays
   double sun_bounce_cpu_s = 0.0;  ///< the sun's interreflection (Gather; ~0 for Patches)
   double product_cpu_s = 0.0;     ///< the dot products (sparse × dense per hour block) and assembly
