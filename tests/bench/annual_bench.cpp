@@ -106,8 +106,8 @@ void section_room_year(const apps::WeatherData& w, const Scene& room, int runs) 
   const double total = median(cpus);
   const double dh = static_cast<double>(r.daylit_hours);
   const std::pair<const char*, double AnnualTimings::*> parts[] = {
-      {"transfer (Embree, once)", &AnnualTimings::transfer_cpu_s}, {"skies (dl::Sky per hour)", &AnnualTimings::sky_cpu_s},
-      {"sky projection (SkyBasisProjector::project)", &AnnualTimings::projection_cpu_s},
+      {"transfer (Embree, once)", &AnnualTimings::transfer_cpu_s}, {"skies (adaptive Dv/Lz only; 0 by default)", &AnnualTimings::sky_cpu_s},
+      {"skies + projection (SkyBasisProjector::make_sky)", &AnnualTimings::projection_cpu_s},
       {"sun (positions + visibility rays)", &AnnualTimings::sun_cpu_s},
       {"sun interreflection", &AnnualTimings::sun_bounce_cpu_s},
       {"products (dot products per sensor and hour)", &AnnualTimings::product_cpu_s},
