@@ -126,4 +126,25 @@ int resolve_threads(int threads);
 // centroids), so that a vertex on the corner of a zero-thickness wall starts inside the room.
 void vertex_ray_origins(const RayScene& scene, std::vector<Vec3>& origin, std::vector<Vec3>& normal);
 
+// The support of each mesh vertex's hat function φ_v (its incident triangles), for gathers whose rays
+// start at points x drawn with density ∝ φ_v(x) over it instead of at the vertex: the vertex value is then
+// the φ_v-weighted mean ∫φ_v E dA / ∫φ_v dA (a lumped Galerkin projection), so the linear interpolation of
+// the vertex values keeps every surface's integral of E exactly (in expectation). Sampling at the vertex
+// itself underestimates where E is concave along a surface — towards every concave corner of a room,
+// where the corner vertex's low value is spread over its triangles (measured: −1 % of the interreflected
+// light in the side-lit room at 0.5 m edges with a low sun; references/transfer_accuracy.md).
+struct VertexSupport {
+  std::vector<std::uint32_t> offsets;   // vertices + 1
+  std::vector<std::uint32_t> triangle;  // incident triangles of each vertex
+  std::vector<double> cdf;              // cumulative area fraction, last = 1 per vertex
+  std::vector<std::uint8_t> corner;     // the vertex's corner (0, 1, 2) in that triangle
+};
+VertexSupport vertex_support(const SceneGeometry& g);
+
+// Ray origin k of vertex v: a point of its support with density ∝ φ_v (triangle by area, then the
+// vertex's barycentric weight ~ Beta(2, 2) as the median of three uniforms, the rest uniform), lifted by
+// ε along the triangle's face normal (the side of the vertex normal n). `bits` is one hash per ray.
+Vec3 support_origin(const SceneGeometry& g, const std::vector<Vec3>& face_normal, const VertexSupport& vs,
+                    std::size_t v, const Vec3& n, double eps, std::uint64_t bits);
+
 }  // namespace dl

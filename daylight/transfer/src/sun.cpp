@@ -122,17 +122,24 @@ namespace {
 
 // Cosine-distributed rays from (o, n) with the per-point seed; calls hit(triangle, u, v, position) for
 // every front-face hit of a triangle with ρ > 0.
+// With `support` (a mesh vertex v of it), ray k starts at its own point of the vertex's support
+// (support_origin, ray_scene_impl.hpp) instead of at o.
 template <class F>
 void gather_hits(const RayScene::Impl& impl, const Vec3& o, const Vec3& n, int rays, std::uint64_t h,
-                 std::vector<Vec3>& dirs, std::vector<RTCRayHit>& hits, F&& on_hit) {
+                 std::vector<Vec3>& dirs, std::vector<RTCRayHit>& hits, F&& on_hit,
+                 const VertexSupport* support = nullptr, std::size_t v = 0) {
   if (!impl.scene || !impl.any_reflectance || !impl.anything_above(o, n)) return;
   cosine_directions(n, rays, unit_double(splitmix64(h ^ 1)), unit_double(splitmix64(h ^ 2)),
                     kTwoPi * unit_double(splitmix64(h ^ 3)), dirs);
   hits.clear();
-  for (const Vec3& d : dirs) {
-    if (!impl.may_hit(o, d)) continue;
+  for (std::size_t k = 0; k < dirs.size(); ++k) {
+    const Vec3& d = dirs[k];
+    const Vec3 ok = support ? support_origin(impl.geometry, impl.face_normal, *support, v, n, impl.epsilon_m,
+                                             splitmix64(h ^ (0x5bd1e995ull + k)))
+                            : o;
+    if (!impl.may_hit(ok, d)) continue;
     hits.emplace_back();
-    set_ray(hits.back().ray, o, d);
+    set_ray(hits.back().ray, ok, d);
     hits.back().hit.geomID = RTC_INVALID_GEOMETRY_ID;
   }
   if (hits.empty()) return;
@@ -236,9 +243,11 @@ SunBounceGather::SunBounceGather(const RayScene& scene, std::span<const SamplePo
   const double eps = scene.ray_epsilon_m();
   std::vector<std::vector<SurfaceHit>> per_point(points.size());
   std::vector<std::vector<SurfaceHit>> per_vertex;
+  VertexSupport support;  // the vertices' gathers start over their supports (ray_scene_impl.hpp)
   if (bounces >= 2) {
     vertex_ray_origins(scene, m_vertex_origin, m_vertex_normal);
     per_vertex.resize(m_vertex_origin.size());
+    support = vertex_support(impl.geometry);
   }
   tbb::task_arena arena(resolve_threads(threads));
   if (bounces == 0) {
@@ -268,7 +277,8 @@ SunBounceGather::SunBounceGather(const RayScene& scene, std::span<const SamplePo
       std::vector<RTCRayHit> hits;
       for (std::size_t v = r.begin(); v != r.end(); ++v)
         gather_hits(impl, m_vertex_origin[v], m_vertex_normal[v], m_vertex_rays, point_seed(seed, kStreamSunGather + 16, v), dirs,
-                    hits, [&](std::uint32_t tri, float u, float w) { per_vertex[v].push_back(SurfaceHit{tri, u, w}); });
+                    hits, [&](std::uint32_t tri, float u, float w) { per_vertex[v].push_back(SurfaceHit{tri, u, w}); },
+                    &support, v);
     });
   });
   m_offsets.assign(points.size() + 1, 0);

@@ -86,6 +86,7 @@ struct Points {
   std::uint64_t stream = 0;
   std::size_t index_offset = 0;
   std::vector<std::uint32_t> order;
+  std::optional<VertexSupport> support;  // mesh vertices: each ray starts in the vertex's support (φ_v)
 };
 
 // Directions of one point (or one normal class in the shared mode) with what every estimator needs of them.
@@ -156,6 +157,7 @@ struct PatchCounts {
 struct Scratch {
   std::vector<RTCRay> rays;
   std::vector<RTCRayHit> hits;
+  std::vector<Vec3> origins;           // per-ray origins of a vertex gather (its support)
   std::vector<std::uint32_t> ray_dir;  // direction index of each traced ray
   std::vector<std::uint8_t> occluded;
   std::vector<double> acc, gather;
@@ -760,8 +762,19 @@ class Tracer {
     sc.occluded.assign(N, 0);
     sc.ray_dir.clear();
     const bool inside = m_impl.contains(o);
+    // Mesh vertices: ray k starts at its own point of the vertex's support (ray_scene_impl.hpp).
+    const bool spread = pts.support.has_value();
+    if (spread) {
+      sc.origins.resize(N);
+      const std::uint64_t h = point_seed(m_s.seed, pts.stream + 64, pts.index_offset + p);
+      for (std::size_t k = 0; k < N; ++k)
+        sc.origins[k] = support_origin(m_impl.geometry, m_impl.face_normal, *pts.support, p, n, m_impl.epsilon_m,
+                                       splitmix64(h ^ static_cast<std::uint64_t>(k)));
+    }
+    auto origin_of = [&](std::size_t k) -> const Vec3& { return spread ? sc.origins[k] : o; };
     for (std::size_t k = 0; k < N; ++k) {
-      if (!inside && !m_impl.may_hit(o, t.dirs[k])) {
+      if (spread ? !m_impl.contains(sc.origins[k]) && !m_impl.may_hit(sc.origins[k], t.dirs[k])
+                 : !inside && !m_impl.may_hit(o, t.dirs[k])) {
         ++sc.skipped;
         continue;
       }
@@ -773,7 +786,7 @@ class Tracer {
     const double invN = 1.0 / static_cast<double>(N);
     if (!spec.trace_hits) {
       sc.rays.resize(M);
-      for (std::size_t j = 0; j < M; ++j) set_ray(sc.rays[j], o, t.dirs[sc.ray_dir[j]]);
+      for (std::size_t j = 0; j < M; ++j) set_ray(sc.rays[j], origin_of(sc.ray_dir[j]), t.dirs[sc.ray_dir[j]]);
       if (M > 0) rtcOccluded1M(m_impl.scene, &ctx, sc.rays.data(), static_cast<unsigned>(M), sizeof(RTCRay));
       sc.occlusion_rays += M;
       for (std::size_t j = 0; j < M; ++j)
@@ -781,7 +794,7 @@ class Tracer {
     } else {
       sc.hits.resize(M);
       for (std::size_t j = 0; j < M; ++j) {
-        set_ray(sc.hits[j].ray, o, t.dirs[sc.ray_dir[j]]);
+        set_ray(sc.hits[j].ray, origin_of(sc.ray_dir[j]), t.dirs[sc.ray_dir[j]]);
         sc.hits[j].hit.geomID = RTC_INVALID_GEOMETRY_ID;
         sc.hits[j].hit.primID = RTC_INVALID_GEOMETRY_ID;
       }
@@ -896,6 +909,7 @@ Points make_vertex_points(const RayScene& scene) {
   Points pts;
   pts.stream = kStreamVertices;
   vertex_ray_origins(scene, pts.origin, pts.normal);
+  pts.support = vertex_support(scene.geometry());
   pts.order = morton_order(pts.origin);
   return pts;
 }
@@ -937,6 +951,60 @@ void split_rows(const std::vector<double>& rows, std::size_t points, int bands, 
 }
 
 }  // namespace
+
+VertexSupport vertex_support(const SceneGeometry& g) {
+  VertexSupport vs;
+  const std::size_t nv = g.positions.size();
+  vs.offsets.assign(nv + 1, 0);
+  for (const auto& t : g.triangles)
+    for (auto v : t) ++vs.offsets[v + 1];
+  for (std::size_t v = 0; v < nv; ++v) vs.offsets[v + 1] += vs.offsets[v];
+  vs.triangle.resize(vs.offsets[nv]);
+  vs.corner.resize(vs.offsets[nv]);
+  vs.cdf.resize(vs.offsets[nv]);
+  std::vector<std::uint32_t> fill(vs.offsets.begin(), vs.offsets.end() - 1);
+  std::vector<double> area(g.triangles.size());
+  for (std::size_t t = 0; t < g.triangles.size(); ++t) {
+    const auto& tri = g.triangles[t];
+    area[t] = 0.5 * glm::length(glm::cross(g.positions[tri[1]] - g.positions[tri[0]], g.positions[tri[2]] - g.positions[tri[0]]));
+    for (std::uint8_t c = 0; c < 3; ++c) {
+      const std::uint32_t k = fill[tri[c]]++;
+      vs.triangle[k] = static_cast<std::uint32_t>(t);
+      vs.corner[k] = c;
+    }
+  }
+  for (std::size_t v = 0; v < nv; ++v) {
+    double sum = 0.0;
+    for (std::uint32_t k = vs.offsets[v]; k < vs.offsets[v + 1]; ++k) sum += area[vs.triangle[k]];
+    double acc = 0.0;
+    for (std::uint32_t k = vs.offsets[v]; k < vs.offsets[v + 1]; ++k) {
+      acc += sum > 0.0 ? area[vs.triangle[k]] / sum : 1.0 / (vs.offsets[v + 1] - vs.offsets[v]);
+      vs.cdf[k] = acc;
+    }
+    if (vs.offsets[v + 1] > vs.offsets[v]) vs.cdf[vs.offsets[v + 1] - 1] = 1.0;
+  }
+  return vs;
+}
+
+Vec3 support_origin(const SceneGeometry& g, const std::vector<Vec3>& face_normal, const VertexSupport& vs,
+                    std::size_t v, const Vec3& n, double eps, std::uint64_t bits) {
+  const std::uint32_t b = vs.offsets[v], e = vs.offsets[v + 1];
+  if (b == e) return g.positions[v] + eps * n;
+  const double u0 = unit_double(splitmix64(bits ^ 0x11)), u1 = unit_double(splitmix64(bits ^ 0x22)),
+               u2 = unit_double(splitmix64(bits ^ 0x33)), u3 = unit_double(splitmix64(bits ^ 0x44)),
+               u4 = unit_double(splitmix64(bits ^ 0x55));
+  std::uint32_t k = b;
+  while (k + 1 < e && vs.cdf[k] <= u0) ++k;
+  const auto& tri = g.triangles[vs.triangle[k]];
+  const int c = vs.corner[k];
+  const double bv = std::max(std::min(u1, u2), std::min(std::max(u1, u2), u3));  // median of three: Beta(2, 2)
+  const Vec3& pv = g.positions[tri[c]];
+  const Vec3& pa = g.positions[tri[(c + 1) % 3]];
+  const Vec3& pb = g.positions[tri[(c + 2) % 3]];
+  const Vec3 x = bv * pv + (1.0 - bv) * (u4 * pa + (1.0 - u4) * pb);
+  const Vec3& fn = face_normal[vs.triangle[k]];
+  return x + eps * (glm::dot(fn, n) >= 0.0 ? fn : -fn);
+}
 
 void vertex_ray_origins(const RayScene& scene, std::vector<Vec3>& origin, std::vector<Vec3>& normal) {
   const auto& g = scene.geometry();
