@@ -212,6 +212,24 @@ double RelativeSkyModel::gradation_indicatrix(const Vec3& u, double cos_Z) const
   return f * phi * m_norm;
 }
 
+IndicatrixTable::IndicatrixTable(const RelativeSkyModel& model)
+    : m_f0(model.m_f0), m_c(model.m_c), m_e(model.m_e), m_norm(model.m_norm), m_clamp(model.m_clamp_factors) {
+  m_constant = model.m_kind == SkyModelKind::CieOvercast || model.m_kind == SkyModelKind::Uniform;
+  m_has_exp = !m_constant && model.m_c != 0.0;
+  if (!m_has_exp) return;
+  const double d = model.m_d;
+  m_h = std::sqrt(0.5) / kIntervals;
+  const std::size_t n = kIntervals + 1;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double x = static_cast<double>(i) * m_h;
+    const double a = 2.0 * std::asin(x), dchi = 2.0 / std::sqrt(1.0 - x * x);  // dχ/ds = 2/√(1 − s²)
+    m_near[i] = std::exp(d * a);
+    m_near_d[i] = m_near[i] * d * dchi;
+    m_far[i] = std::exp(d * (kPi - a));  // χ = π − 2 asin c
+    m_far_d[i] = -m_far[i] * d * dchi;
+  }
+}
+
 double RelativeSkyModel::indicatrix(double cos_chi) const {
   switch (m_kind) {
     case SkyModelKind::CieOvercast:

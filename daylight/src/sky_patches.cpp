@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 
 #include "daylight/error.hpp"
 #include "daylight/math.hpp"
@@ -319,6 +320,7 @@ struct SkyPatchProjector::RefinedScratch {
   std::vector<double> r1, z1, phi1;  // per axis-1 node: horizontal radius, z, gradation
   std::vector<double> sa, ca;        // per axis-2 node: sin and cos of the azimuth
   std::vector<double> weights, values;
+  const IndicatrixTable* indicatrix = nullptr;  // the sky's F, built once per projection (separable models)
 };
 
 SkyPatchProjector::RefinedSums SkyPatchProjector::refined_patch(const RelativeSkyModel& model, double scale, int k,
@@ -361,6 +363,9 @@ SkyPatchProjector::RefinedSums SkyPatchProjector::refined_patch(const RelativeSk
   // for the separable models (RelativeSkyModel::separable), the indicatrix per node.
   const bool separable = model.separable();
   const Vec3 s_dir = model.model_sun_direction();
+  std::optional<IndicatrixTable> own;  // when the caller built none
+  if (separable && !q.indicatrix) own.emplace(model);
+  const IndicatrixTable* F = q.indicatrix ? q.indicatrix : own ? &*own : nullptr;
   q.weights.clear();
   q.values.clear();
   CompensatedSum sum, omega, cos_sum;
@@ -396,7 +401,7 @@ SkyPatchProjector::RefinedSums SkyPatchProjector::refined_patch(const RelativeSk
         CompensatedSum row_sum, row_omega;
         for (std::size_t j = 0; j < n2; ++j) {
           const Vec3 d{q.r1[i] * q.sa[j], q.r1[i] * q.ca[j], q.z1[i]};
-          const double v = scale * (separable ? q.phi1[i] * model.indicatrix(glm::dot(d, s_dir))
+          const double v = scale * (separable ? q.phi1[i] * (*F)(glm::dot(d, s_dir))
                                               : model.extended_relative_luminance(d));
           const double w = q.w1[i] * q.w2[j];
           q.weights.push_back(w);
@@ -429,7 +434,8 @@ void SkyPatchProjector::node_relative_luminance(const RelativeSkyModel& model, s
   std::vector<double> phi(m_node_z.size());
   for (std::size_t i = 0; i < m_node_z.size(); ++i) phi[i] = model.gradation(m_node_z[i]);
   const Vec3 s = model.model_sun_direction();
-  for (std::size_t i = 0; i < m_dir.size(); ++i) values[i] = phi[m_node_zi[i]] * model.indicatrix(glm::dot(m_dir[i], s));
+  const IndicatrixTable F(model);
+  for (std::size_t i = 0; i < m_dir.size(); ++i) values[i] = phi[m_node_zi[i]] * F(glm::dot(m_dir[i], s));
 }
 
 void SkyPatchProjector::node_luminance(const Sky& sky, std::span<double> values) const {
@@ -458,6 +464,8 @@ SkyPatchProjector::Result SkyPatchProjector::project_from_nodes(const RelativeSk
   const Vec3 sun = model.model_sun_direction(), antisun = -sun;
   Result r;
   RefinedScratch scratch;
+  std::optional<IndicatrixTable> table;
+  if (model.separable()) scratch.indicatrix = &table.emplace(model);
   double abs_dev_total = 0.0;
   CompensatedSum horizontal;
   for (int k = 0; k < count; ++k) {

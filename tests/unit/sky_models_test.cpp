@@ -2,6 +2,7 @@
 // projection (sky_models.hpp, zenith_luminance.hpp, direct_sun.hpp, sky.hpp). Published and analytic
 // reference values are in tests/validation/sky_published_test.cpp.
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -414,4 +415,46 @@ TEST(SkyModels, SeparableModelsAreIndicatrixTimesGradation) {
           EXPECT_NEAR(product, direct, kRelTol * std::max(1.0, direct)) << sky_model_name(m.kind, m.type);
         }
     }
+}
+
+// IndicatrixTable (the sky-patch projector's F without acos/exp per node) against
+// RelativeSkyModel::indicatrix: every separable CIE model and Perez skies of every clearness bin over a
+// range of sun zenith angles and brightnesses (their d reaches the table's design bound |d| ≈ 12 only in
+// extreme bins), at cos χ spread over [−1, 1] including ±1, 0 and the neighbours of the table nodes.
+TEST(IndicatrixTable, MatchesTheDirectIndicatrix) {
+  std::vector<dl::RelativeSkyModel> models;
+  for (int type = 1; type <= 15; ++type)
+    for (double alt : {0.0, 5.0, 30.0, 60.0, 90.0})
+      models.emplace_back(dl::SkyModelKind::CieGeneral, type, dl::HorizontalAngles{dl::deg_to_rad(alt), 1.0});
+  models.emplace_back(dl::SkyModelKind::CieClear, 0, dl::HorizontalAngles{0.5, 1.0});
+  models.emplace_back(dl::SkyModelKind::CieClearTurbid, 0, dl::HorizontalAngles{0.2, 1.0});
+  models.emplace_back(dl::SkyModelKind::PartlyOvercast, 0, dl::HorizontalAngles{0.7, 1.0});
+  models.emplace_back(dl::SkyModelKind::CieOvercast, 0, dl::HorizontalAngles{0.5, 1.0});
+  models.emplace_back(dl::SkyModelKind::Uniform, 0, dl::HorizontalAngles{0.5, 1.0});
+  for (int bin = 1; bin <= 8; ++bin)
+    for (double zenith : {5.0, 40.0, 75.0, 89.0})
+      for (double delta : {0.05, 0.2, 0.5})
+        models.emplace_back(dl::perez1993_distribution(bin, dl::deg_to_rad(zenith), delta),
+                            dl::HorizontalAngles{dl::deg_to_rad(90.0 - zenith), 2.0});
+  std::vector<double> cs{-1.0, -0.5, 0.0, 0.5, 1.0, std::nextafter(1.0, 0.0), std::nextafter(-1.0, 0.0), 1e-300, -1e-300};
+  for (int i = 0; i <= 4000; ++i) cs.push_back(std::cos(dl::kPi * i / 4000.0));
+  for (int i = 0; i <= 512; ++i) {  // table nodes and their neighbours (s or c = i·√½/256)
+    const double x = std::sqrt(0.5) * i / 256.0;
+    for (double t : {1.0 - 2.0 * x * x, 2.0 * x * x - 1.0}) {
+      cs.push_back(t);
+      cs.push_back(std::nextafter(t, 2.0));
+      cs.push_back(std::nextafter(t, -2.0));
+    }
+  }
+  for (const auto& m : models) {
+    if (!m.separable()) continue;
+    const dl::IndicatrixTable table(m);
+    double scale = 0.0;
+    for (double c : cs) scale = std::max(scale, std::abs(m.indicatrix(c)));
+    for (double c : cs) {
+      const double want = m.indicatrix(c), got = table(c);
+      ASSERT_TRUE(std::isfinite(got));
+      ASSERT_NEAR(got, want, 1e-8 * scale) << static_cast<int>(m.kind()) << " type " << m.cie_type() << " cos χ " << c;
+    }
+  }
 }

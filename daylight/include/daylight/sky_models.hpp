@@ -33,10 +33,14 @@
 // distribution without a positive zenith value is the uniform sky (degenerate). Below the horizon the
 // mirrored gradation with the true γ (γ up to π), clamped the same way.
 
+#include <algorithm>
 #include <array>
+#include <cmath>
+#include <cstddef>
 #include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "daylight/conventions.hpp"
 #include "daylight/perez.hpp"
@@ -168,6 +172,48 @@ class RelativeSkyModel {
   // Matsuura intermediate sky: terms that depend on the sun only.
   double m_z1_sun = 0.0;   // 1.35·sin(2.6 φsun + 0.316)
   double m_z2_sun = 0.0;   // φsun − 0.008
+  friend class IndicatrixTable;
+};
+
+/// RelativeSkyModel::indicatrix at many directions without an acos and an exp per call (the sky-patch
+/// projector evaluates it at ~12 000 nodes per sky): the circumsolar term exp(dχ) from cubic Hermite tables
+/// in s = sin(χ/2) for χ ≤ π/2 and c = cos(χ/2) for χ > π/2 (χ = 2 asin s, π − 2 asin c: smooth in both,
+/// unlike in cos χ at χ = 0 and π), 256 intervals on [0, √½] each, values and exact derivatives at the
+/// nodes; everything else (f0, e cos²χ, the Perez clamp, the normalisation) exact. Relative error of
+/// exp(dχ) ≲ (2d)⁴ h⁴ / 384 with h = √½/256: < 1e-8 for |d| ≤ 12 (tested against indicatrix()). Building
+/// costs 514 asin + exp.
+class IndicatrixTable {
+ public:
+  explicit IndicatrixTable(const RelativeSkyModel& model);
+  double operator()(double cos_chi) const {
+    if (m_constant) return 1.0;
+    double f = m_f0;
+    if (m_has_exp) {
+      const double t = std::clamp(cos_chi, -1.0, 1.0);
+      const bool near = t >= 0.0;
+      const double x = std::sqrt(0.5 * (near ? 1.0 - t : 1.0 + t)) / m_h;  // ∈ [0, kIntervals]
+      const int i = std::min(static_cast<int>(x), kIntervals - 1);
+      const double u = x - i, u2 = u * u, v = 1.0 - u;
+      const auto& val = near ? m_near : m_far;
+      const auto& der = near ? m_near_d : m_far_d;
+      const auto k = static_cast<std::size_t>(i);
+      f += m_c * ((1.0 + 2.0 * u) * v * v * val[k] + u * v * v * m_h * der[k] + u2 * (3.0 - 2.0 * u) * val[k + 1] -
+                  u2 * v * m_h * der[k + 1]);
+    }
+    f += m_e * cos_chi * cos_chi;
+    if (m_clamp) f = std::max(f, 0.0);
+    return f * m_norm;
+  }
+
+ private:
+  static constexpr int kIntervals = 256;
+  double m_f0, m_c, m_e, m_norm;
+  bool m_clamp;
+  bool m_constant = false;  // overcast / uniform: F = 1
+  bool m_has_exp = false;
+  double m_h = 0.0;
+  // exp(dχ) and its derivative per unit s (near: χ ≤ π/2) or c (far), at the kIntervals + 1 nodes.
+  std::array<double, kIntervals + 1> m_near{}, m_near_d{}, m_far{}, m_far_d{};
 };
 
 }  // namespace dl
