@@ -191,7 +191,7 @@ void direct_at_hits(const RayScene::Impl& impl, std::span<const Hit> hits, const
     const double c = glm::dot(fn, s);
     if (c <= 0.0 || !may_be_lit(h.triangle)) continue;
     const auto& t = g.triangles[h.triangle];
-    const double u = h.u, w = h.v;
+    const double u = static_cast<double>(h.u), w = static_cast<double>(h.v);
     const Vec3 x = (1.0 - u - w) * g.positions[t[0]] + u * g.positions[t[1]] + w * g.positions[t[2]];
     L.origins.push_back(x + eps * fn);
     L.index.push_back(static_cast<std::uint32_t>(k));

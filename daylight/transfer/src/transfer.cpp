@@ -699,7 +699,7 @@ class Tracer {
       const std::size_t tri = h.primID;
       const double rho = g.triangle_reflectance[tri];
       if (rho <= 0.0 || glm::dot(t.dirs[k], m_impl.face_normal[tri]) >= 0.0) continue;  // black / back face
-      const double u = h.u, v = h.v, w = 1.0 - u - v;
+      const double u = static_cast<double>(h.u), v = static_cast<double>(h.v), w = 1.0 - u - v;
       const auto& vi = g.triangles[tri];
       // A zero barycentric weight adds nothing; a vertex whose weights sum to exactly 0 is simply dropped.
       if (w > 0.0) add(vi[0], rho * w * invN);
