@@ -71,17 +71,20 @@ SkyCoefficients SkyBasisProjector::project(const Sky& sky) const {
   std::vector<double> nodes(m_direct.node_count());
   m_direct.node_luminance(sky, nodes);  // one evaluation for the SH bound and the patch means
   r.sh_error_bound_lx = m_direct.sh_error_bound_from_nodes(nodes, r.sh_cd_m2);
-  const bool sh_ok = r.sh_error_bound_lx <= m_settings.sh_error_target * r.diffuse_horizontal_lx;
-  r.basis = m_settings.mode == SkyBasisMode::Patches ||
-                    (m_settings.mode == SkyBasisMode::Automatic && !sh_ok)
-                ? SkyBasis::Patches
-                : SkyBasis::SphericalHarmonics;
+  r.basis = choose_basis(r);
   if (r.basis == SkyBasis::Patches) {
     r.direct_patches_cd_m2.resize(static_cast<std::size_t>(m_direct.patches().count()));
     r.patch_error_bound_lx = m_direct.project_from_nodes(sky, nodes, r.direct_patches_cd_m2).patch_error_bound_lx;
     group_patches(r);
   }
   return r;
+}
+
+SkyBasis SkyBasisProjector::choose_basis(const SkyCoefficients& r) const {
+  const bool sh_ok = r.sh_error_bound_lx <= m_settings.sh_error_target * r.diffuse_horizontal_lx;
+  return m_settings.mode == SkyBasisMode::Patches || (m_settings.mode == SkyBasisMode::Automatic && !sh_ok)
+             ? SkyBasis::Patches
+             : SkyBasis::SphericalHarmonics;
 }
 
 void SkyBasisProjector::group_patches(SkyCoefficients& r) const {
@@ -113,11 +116,7 @@ SkyBasisProjector::SkyAndCoefficients SkyBasisProjector::make_sky(const SkySpec&
   r.ground_luminance_cd_m2 = sky.ground_luminance_cd_m2();
   r.diffuse_horizontal_lx = sky.horizontal_sky_illuminance_lx();
   r.sh_error_bound_lx = m_direct.sh_error_bound_from_nodes(nodes, r.sh_cd_m2);
-  const bool sh_ok = r.sh_error_bound_lx <= m_settings.sh_error_target * r.diffuse_horizontal_lx;
-  r.basis = m_settings.mode == SkyBasisMode::Patches ||
-                    (m_settings.mode == SkyBasisMode::Automatic && !sh_ok)
-                ? SkyBasis::Patches
-                : SkyBasis::SphericalHarmonics;
+  r.basis = choose_basis(r);
   if (r.basis == SkyBasis::Patches) {
     for (double& m : means) m *= Lz;
     r.direct_patches_cd_m2 = std::move(means);

@@ -95,6 +95,8 @@ class SkyBasisProjector {
 
  private:
   void group_patches(SkyCoefficients& r) const;  // interreflected patch means from the direct ones
+  /// Patches when forced, or (auto) when the SH bound exceeds sh_error_target × D_v; else SH.
+  SkyBasis choose_basis(const SkyCoefficients& r) const;
 
   SkyBasisSettings m_settings;
   SkyProjector m_sh;
