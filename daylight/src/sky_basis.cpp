@@ -115,7 +115,9 @@ SkyBasisProjector::SkyAndCoefficients SkyBasisProjector::make_sky(const SkySpec&
   m_sh.project(sky, r.sh_cd_m2);
   r.ground_luminance_cd_m2 = sky.ground_luminance_cd_m2();
   r.diffuse_horizontal_lx = sky.horizontal_sky_illuminance_lx();
-  r.sh_error_bound_lx = m_direct.sh_error_bound_from_nodes(nodes, r.sh_cd_m2);
+  // Only the decision needs the bound here: the scan stops once it exceeds the target (a lower bound then).
+  r.sh_error_bound_lx = m_direct.sh_error_bound_from_nodes(
+      nodes, r.sh_cd_m2, m_settings.mode == SkyBasisMode::Automatic ? m_settings.sh_error_target * r.diffuse_horizontal_lx : 0.0);
   r.basis = choose_basis(r);
   if (r.basis == SkyBasis::Patches) {
     for (double& m : means) m *= Lz;

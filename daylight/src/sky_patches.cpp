@@ -518,7 +518,8 @@ double SkyPatchProjector::sh_error_bound_lx(const Sky& sky, std::span<const doub
   return sh_error_bound_from_nodes(values, c);
 }
 
-double SkyPatchProjector::sh_error_bound_from_nodes(std::span<const double> values, std::span<const double> c) const {
+double SkyPatchProjector::sh_error_bound_from_nodes(std::span<const double> values, std::span<const double> c,
+                                                    double stop_above_lx) const {
   const int bands = static_cast<int>(std::lround(std::sqrt(static_cast<double>(c.size()))));
   if (bands < 1 || static_cast<std::size_t>(bands * bands) != c.size())
     throw InvalidArgument("sh_error_bound_lx: the coefficient count must be a square number");
@@ -536,6 +537,7 @@ double SkyPatchProjector::sh_error_bound_from_nodes(std::span<const double> valu
     double l_sh = 0.0;
     for (std::size_t j = 0; j < c.size(); ++j) l_sh += c[j] * yi[j];
     sum += m_weight[i] * std::abs(values[i] - l_sh);
+    if ((i & 255) == 255 && sum > stop_above_lx) return sum;
   }
   return sum;
 }

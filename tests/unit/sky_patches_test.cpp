@@ -293,6 +293,21 @@ TEST(SkyPatches, ErrorBoundsAreZeroWhereTheRepresentationIsExact) {
   const double sh_bound = proj.sh_error_bound_lx(clear, c);
   EXPECT_GT(sh_bound, 0.05 * clear.horizontal_sky_illuminance_lx());  // 3-band SH of a clear sky is poor
   EXPECT_LT(patch_bound, 0.2 * sh_bound);
+  // Stopped early (the decision "SH misses the target" needs no more): a lower bound past the stop.
+  std::vector<double> nodes(proj.node_count());
+  proj.node_luminance(clear, nodes);
+  EXPECT_DOUBLE_EQ(proj.sh_error_bound_from_nodes(nodes, c), sh_bound);
+  const double stop = 1e-4 * clear.horizontal_sky_illuminance_lx();
+  const double partial = proj.sh_error_bound_from_nodes(nodes, c, stop);
+  EXPECT_GT(partial, stop);
+  EXPECT_LE(partial, sh_bound);
+  EXPECT_LT(partial, 0.5 * sh_bound);  // it did stop early
+  // The overcast sky never reaches a stop above its (zero) bound: the full scan, the exact value.
+  std::vector<double> co(9);
+  sh.project(overcast, co);
+  proj.node_luminance(overcast, nodes);
+  EXPECT_EQ(proj.sh_error_bound_from_nodes(nodes, co, 1e-4 * overcast.horizontal_sky_illuminance_lx()),
+            proj.sh_error_bound_from_nodes(nodes, co));
 }
 
 TEST(SkyPatches, GroupsAreExactUnionsOfTheFinePatches) {

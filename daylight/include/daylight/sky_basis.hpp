@@ -84,6 +84,8 @@ class SkyBasisProjector {
   /// the SH bound and the patch means (the patch means always computed, as Dv/Lz needs them). Measured on
   /// the 4 703 daylit hours of the Chicago TMY3 year at the default settings: Dv/Lz within 1e-6 relative
   /// of the adaptive integral (bench_perez_bench; tests/unit/sky_patches_test.cpp guards it).
+  /// Its sh_error_bound_lx is exact only up to the target: where SH misses it, the partial sum at which the
+  /// scan stopped (≥ the target; with mode Patches or SphericalHarmonics, wherever it stopped at once).
   struct SkyAndCoefficients {
     Sky sky;
     SkyCoefficients coefficients;

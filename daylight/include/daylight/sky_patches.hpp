@@ -21,6 +21,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <utility>
 #include <vector>
@@ -125,7 +126,10 @@ class SkyPatchProjector {
   void node_relative_luminance(const RelativeSkyModel& model, std::span<double> values) const;
   Result project_from_nodes(const RelativeSkyModel& model, double scale, std::span<const double> values,
                             std::span<double> out) const;
-  double sh_error_bound_from_nodes(std::span<const double> values_cd_m2, std::span<const double> coefficients_cd_m2) const;
+  /// With stop_above_lx: the scan ends once the partial sum exceeds it (then the result is only a lower
+  /// bound of B_SH, above stop_above_lx: enough to decide "SH misses the target").
+  double sh_error_bound_from_nodes(std::span<const double> values_cd_m2, std::span<const double> coefficients_cd_m2,
+                                   double stop_above_lx = std::numeric_limits<double>::infinity()) const;
 
   /// ∫_{z≥0} |L(ω) − L_SH(ω)| dω [lx]: bounds the error of an SH expansion of the sky (coefficients,
   /// bands² of them, cd/m²) on any point's direct sky illuminance, whatever its normal and visibility
