@@ -161,17 +161,6 @@ Sky annual_hour_sky(const AnnualInput& in, std::size_t hour) {
   return Sky(spec, p.apparent(), p.earth_sun_distance_au, p.angular_radius_rad);
 }
 
-ReferenceSky reference_sky(const Sky& sky) {
-  auto copy = std::make_shared<const Sky>(sky);
-  ReferenceSky rs;
-  rs.sky_luminance_cd_m2 = [copy](const Vec3& d) { return copy->luminance_cd_m2(d); };
-  rs.ground_luminance_cd_m2 = sky.ground_luminance_cd_m2();
-  rs.has_sun = sky.has_sun();
-  rs.sun_direction = sky.sun_direction();
-  rs.sun_E_vn_lx = sky.sun_normal_illuminance_lx();
-  rs.sun_angular_radius_rad = sky.sun_angular_radius_rad();
-  return rs;
-}
 
 std::vector<std::size_t> stratified_validation_hours(std::span<const AnnualHourInfo> hours, std::size_t per_stratum) {
   constexpr double kLowSun_rad = 15.0 * kPi / 180.0;

@@ -79,6 +79,18 @@ std::vector<double> time_weights_h(const std::vector<double>& jd_ut, double step
   return w;
 }
 
+ReferenceSky reference_sky(const Sky& sky) {
+  auto copy = std::make_shared<const Sky>(sky);
+  ReferenceSky rs;
+  rs.sky_luminance_cd_m2 = [copy](const Vec3& d) { return copy->luminance_cd_m2(d); };
+  rs.ground_luminance_cd_m2 = sky.ground_luminance_cd_m2();
+  rs.has_sun = sky.has_sun();
+  rs.sun_direction = sky.sun_direction();
+  rs.sun_E_vn_lx = sky.sun_normal_illuminance_lx();
+  rs.sun_angular_radius_rad = sky.sun_angular_radius_rad();
+  return rs;
+}
+
 StudyResult run_study(const StudyInput& in, const std::function<bool(double)>& progress) {
   const auto t_start = std::chrono::steady_clock::now();
   const std::clock_t cpu_start = std::clock();
@@ -225,13 +237,7 @@ StudyResult run_study(const StudyInput& in, const std::function<bool(double)>& p
     for (auto& st : r.times) {
       const SolarPosition& p = st.solar_position;
       const Sky sky(in.sky, p.apparent(), p.earth_sun_distance_au, p.angular_radius_rad);
-      ReferenceSky rs;
-      rs.sky_luminance_cd_m2 = [&sky](const Vec3& d) { return sky.luminance_cd_m2(d); };
-      rs.ground_luminance_cd_m2 = sky.ground_luminance_cd_m2();
-      rs.has_sun = sky.has_sun();
-      rs.sun_direction = sky.sun_direction();
-      rs.sun_E_vn_lx = sky.sun_normal_illuminance_lx();
-      rs.sun_angular_radius_rad = sky.sun_angular_radius_rad();
+      const ReferenceSky rs = reference_sky(sky);
       ReferenceSettings set;
       set.paths = in.reference_paths;
       set.bounces = in.reference_bounces;

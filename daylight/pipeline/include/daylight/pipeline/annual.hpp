@@ -194,9 +194,6 @@ bool occupied_by_clock(const Instant& instant, int utc_offset_min, double from_h
 /// The Perez sky run_annual builds for hour `hour` of the input (its solar position computed the same way).
 Sky annual_hour_sky(const AnnualInput& input, std::size_t hour);
 
-/// The brute-force tracer's light of a sky (its luminance function, ground and sun): the yardstick of the
-/// study and of the annual run. The ReferenceSky holds its own copy of the sky.
-ReferenceSky reference_sky(const Sky& sky);
 
 /// Hours for a validation against the brute-force tracer, stratified and deterministic: `per_stratum`
 /// hours each of overcast skies (Perez bin 1, sun ≥ 15°), clear skies (bin ≥ 6, sun ≥ 15°, E_vn > 0) and

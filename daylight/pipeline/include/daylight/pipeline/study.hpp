@@ -113,6 +113,10 @@ struct StudyResult {
 /// Throws InvalidArgument for invalid settings, no points or no instants, before any ray is traced.
 StudyResult run_study(const StudyInput& input, const std::function<bool(double)>& progress = {});
 
+/// The brute-force tracer's light of a sky (its luminance function, ground and sun): the yardstick of the
+/// study and of the annual run. The ReferenceSky holds its own copy of the sky.
+ReferenceSky reference_sky(const Sky& sky);
+
 /// Weights (hours) of sample times: a regular series of step h gets h each (ends h/2, trapezoidal); an
 /// irregular list gets half the distance to each neighbour; a single time 0.
 std::vector<double> time_weights_h(const std::vector<double>& jd_ut, double step_h);
