@@ -164,7 +164,7 @@ std::vector<double> overcast_coefficients(int bands) {
 }
 
 dl::SceneGeometry to_geometry(const apps::Mesh& m) {
-  return dl::SceneGeometry{m.positions, m.normals, m.triangles, m.triangle_reflectances()};
+  return m.geometry();
 }
 
 void room(bool quick) {

@@ -1,4 +1,5 @@
-// CIE 171:2006 daylight test cases 5.9, 5.11, 5.13 and 5.14 (unglazed openings, 16 skies), apps/cie171.hpp.
+// CIE 171:2006 daylight test cases 5.9, 5.11, 5.13 and 5.14 (unglazed openings) and 5.10, 5.12 (glazed with
+// the Tregenza–Sharples pane), 16 skies, apps/cie171.hpp.
 //
 // The yardstick is the independent reference quadrature of apps::cie171 (the sky function integrated over the
 // opening; no transfer, sky-patch or SH code), itself checked here against closed forms (uniform sky below a
@@ -54,6 +55,31 @@ TEST(Cie171Quadrature, UniformSkyBelowASquareRoofOpeningIsTheConfigurationFactor
   EXPECT_NEAR(c171::reference_percent(find_case("5.9 4x4"), centre, uniform), 35.76847, kClosedFormTol_pct);
 }
 
+TEST(Cie171Quadrature, GlazedOpeningsAreTheUnglazedOnesTimesThePane) {
+  // Under the roof opening's centre the 1 × 1 m pane, 3 m up, is seen at incidences up to atan(0.707/3) =
+  // 13.3°: the glazed value is the unglazed one times a weighted mean of τ(c) over c ∈ [cos 13.3°, 1], so
+  // it lies between the least and the largest τ there (the polynomial peaks slightly above τ(0°)).
+  auto tau = [](double c) {
+    return -0.028378 + 3.156075 * c - 3.058376 * c * c - 1.428919 * c * c * c + 4.014235 * c * c * c * c -
+           1.775827 * c * c * c * c * c;
+  };
+  double lo = 1.0, hi = 0.0;
+  const double c_min = std::cos(std::atan(std::sqrt(0.5) / 3.0));
+  for (int i = 0; i <= 10000; ++i) {
+    const double t = tau(c_min + (1.0 - c_min) * i / 10000.0);
+    lo = std::min(lo, t);
+    hi = std::max(hi, t);
+  }
+  const c171::Point centre{"centre", {2.0, 2.0, 0.0}, {0.0, 0.0, 1.0}};
+  for (int type : {1, 5, 12}) {
+    const dl::Sky sky = c171::sky(type);
+    const double open = c171::reference_percent(find_case("5.9 1x1"), centre, sky);
+    const double glazed = c171::reference_percent(find_case("5.10 1x1"), centre, sky);
+    EXPECT_GE(glazed / open, lo - 1e-9) << type;
+    EXPECT_LE(glazed / open, hi + 1e-9) << type;
+  }
+}
+
 TEST(Cie171Quadrature, ReproducesThePublishedValues) {
   for (const auto& pub : c171::published_values()) {
     const auto& c = find_case(pub.case_id);
@@ -101,11 +127,30 @@ c171::SuiteResult suite(dl::SkyBasisMode mode) {
 
 TEST(Cie171Suite, StudyDefaultsMeetTheTargetsOnEveryCaseSkyAndPoint) {
   const auto e = suite(dl::SkyBasisMode::Automatic);
-  std::printf("CIE 171 5.9/5.11/5.13/5.14, 16 skies, %zu values, study defaults: mean %.3f %%, worst %.3f %% (%s)\n",
+  std::printf("CIE 171 5.9–5.14, 16 skies, %zu values, study defaults: mean %.3f %%, worst %.3f %% (%s)\n",
               e.values, 100.0 * e.mean_relative_error, 100.0 * e.worst_relative_error, e.worst_at.c_str());
-  EXPECT_EQ(e.values, 8u * 16u * 22u - 2u * 16u * 8u);  // 22 points per facade case, 14 per roof case
+  EXPECT_EQ(e.values, 12u * 16u * 22u - 4u * 16u * 8u);  // 22 points per facade case, 14 per roof case
   EXPECT_LE(e.mean_relative_error, kSuiteMeanRel);
   EXPECT_LE(e.worst_relative_error, kSuiteWorstRel) << e.worst_at;
+  // The glazed cases alone (the target for 5.10/5.12 is the same: mean ≤ 1 %, worst ≤ 3 %).
+  const auto all = c171::cases();
+  std::size_t at = 0, glazed = 0;
+  double sum = 0.0, worst = 0.0;
+  for (const auto& c : all) {
+    const std::size_t n = 16 * c171::points(c).size();
+    for (std::size_t i = at; i < at + n; ++i) {
+      if (!c.glazed) continue;
+      const double rel = std::abs(e.values_pct[i] - reference()[i]) / std::max(reference()[i], c171::kRelativeFloor_pct);
+      sum += rel;
+      worst = std::max(worst, rel);
+      ++glazed;
+    }
+    at += n;
+  }
+  std::printf("  glazed 5.10/5.12 alone, %zu values: mean %.3f %%, worst %.3f %%\n", glazed, 100.0 * sum / glazed, 100.0 * worst);
+  EXPECT_EQ(glazed, 2u * 16u * 14u + 2u * 16u * 22u);
+  EXPECT_LE(sum / glazed, kSuiteMeanRel);
+  EXPECT_LE(worst, kSuiteWorstRel);
 }
 
 TEST(Cie171Suite, ShAloneCannotMeetThem) {

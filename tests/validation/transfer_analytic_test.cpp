@@ -13,6 +13,8 @@
 
 #include "../support/transfer_test_scenes.hpp"
 #include "daylight/transfer/transfer.hpp"
+#include "daylight/error.hpp"
+#include "daylight/sky_patches.hpp"
 #include "daylight/transfer_data.hpp"
 
 namespace {
@@ -301,3 +303,129 @@ TEST(TransferAnalytic, ConvergenceIsAtLeastInverseSquareRoot) {
 }
 
 }  // namespace
+
+// ---- Glazing (SceneGeometry::glazings): closed forms and invariances -------------------------------------
+
+namespace {
+
+// Marks triangles [first, end) of g as panes of `pane`.
+void glaze(dl::SceneGeometry& g, std::size_t first, const dl::Glazing& pane) {
+  g.glazings.push_back(pane);
+  g.triangle_glazing.resize(g.triangles.size(), -1);
+  for (std::size_t t = first; t < g.triangles.size(); ++t) g.triangle_glazing[t] = static_cast<std::int32_t>(g.glazings.size() - 1);
+}
+
+// A horizontal square pane of half-size a [m] at height z, facing down.
+void add_horizontal_pane(dl::SceneGeometry& g, double a, double z, const dl::Glazing& pane) {
+  const std::size_t first = g.triangles.size();
+  add_quad(g, {-a, -a, z}, {-a, a, z}, {a, a, z}, {a, -a, z}, 0.0);
+  glaze(g, first, pane);
+}
+
+}  // namespace
+
+TEST(TransferGlazing, APaneOfUnitNeutralTransmittanceChangesNothing) {
+  // The open box with and without an ideal pane (τ = 1 at every angle) over its top: the same transfer,
+  // sky patches, sun visibility and sun bounce (the pane only multiplies by 1).
+  dl::SceneGeometry open;
+  add_open_box_inward(open, 2, 2, 1.5, 0.5);
+  dl::SceneGeometry glazed = open;
+  const std::size_t first = glazed.triangles.size();
+  add_quad(glazed, {0, 0, 1.5}, {0, 2, 1.5}, {2, 2, 1.5}, {2, 0, 1.5}, 0.0);
+  glaze(glazed, first, {dl::GlazingModel::Neutral, 1.0, 1.52});
+  std::vector<dl::SamplePoint> pts{{{1, 1, 0.0}, {0, 0, 1}}, {{0.5, 1.5, 0.5}, {0, -1, 0}}, {{1.8, 0.4, 0.7}, {-1, 0, 0}}};
+  dl::SensorTransferSettings s;
+  s.direct_rays = 512;
+  s.bounce_rays = 64;
+  s.bounces = 3;
+  s.sky_patches = 2;
+  s.bounce_sky_patches = 1;
+  const auto a = dl::compute_sensor_transfer(open, pts, s);
+  const auto b = dl::compute_sensor_transfer(glazed, pts, s);
+  EXPECT_TRUE(b.scene->any_glazing());
+  EXPECT_FALSE(a.scene->any_glazing());
+  for (std::size_t i = 0; i < a.sensors.sky.size(); ++i) EXPECT_NEAR(a.sensors.sky[i], b.sensors.sky[i], 1e-12) << i;
+  EXPECT_EQ(a.sky.direct_patches.value, b.sky.direct_patches.value);
+  EXPECT_EQ(a.sky.interreflected_patches.value, b.sky.interreflected_patches.value);
+  const Vec3 sun = dl::direction_from_horizontal(dl::deg_to_rad(65.0), dl::deg_to_rad(150.0));
+  std::vector<double> va(pts.size()), vb(pts.size()), ia(pts.size()), ib(pts.size());
+  dl::sun_visibility(*a.scene, pts, sun, 0.00465, {}, va);
+  dl::sun_visibility(*b.scene, pts, sun, 0.00465, {}, vb);
+  EXPECT_EQ(va, vb);
+  dl::SunBounceGather(*a.scene, pts, 256, 7, 0, 4, 64).evaluate(sun, 80000.0, 0.00465, {}, ia);
+  dl::SunBounceGather(*b.scene, pts, 256, 7, 0, 4, 64).evaluate(sun, 80000.0, 0.00465, {}, ib);
+  EXPECT_EQ(ia, ib);
+}
+
+TEST(TransferGlazing, TwoPanesGiveTauSquaredAtNormalIncidence) {
+  // Two clear panes (Fresnel, τ_n = 0.88) 12 mm apart above an upward point, the sun at the zenith: sun
+  // visibility τ_n² (the disc's 0.27° changes τ by < 1e-6); one pane: τ_n; the reference tracer agrees.
+  const dl::Glazing clear{dl::GlazingModel::Fresnel, 0.88, 1.52};
+  for (int panes : {1, 2}) {
+    dl::SceneGeometry g;
+    add_horizontal_pane(g, 50.0, 2.0, clear);
+    if (panes == 2) add_horizontal_pane(g, 50.0, 2.012, clear);
+    const dl::RayScene scene(g);
+    const std::vector<dl::SamplePoint> pts{{{0, 0, 0}, {0, 0, 1}}};
+    std::vector<double> vis(1);
+    dl::SunSettings ss;
+    ss.disc_samples = 16;
+    dl::sun_visibility(scene, pts, {0, 0, 1}, 0.00465, ss, vis);
+    EXPECT_NEAR(vis[0], std::pow(0.88, panes), 1e-6) << panes;
+    dl::ReferenceSky sky;
+    sky.sky_luminance_cd_m2 = [](const Vec3&) { return 0.0; };
+    sky.has_sun = true;
+    sky.sun_direction = {0, 0, 1};
+    sky.sun_E_vn_lx = 100000.0;
+    dl::ReferenceSettings rs;
+    rs.paths = 64;
+    rs.bounces = 0;
+    EXPECT_NEAR(dl::reference_illuminance(scene, pts, sky, rs).parts[0].sun_lx, 100000.0 * std::pow(0.88, panes), 0.1);
+  }
+}
+
+TEST(TransferGlazing, UniformSkyThroughAHorizontalPaneIsItsDiffuseTransmittance) {
+  // A point under a 2 km pane 1 m up, uniform sky: E = π L τ_d, τ_d = 2∫τ(c)c dc (the sliver beyond
+  // 89.94° passes < 1e-7). Every estimator: the SH ray set, the sky-patch quadrature, the path tracer.
+  for (const dl::Glazing& pane : {dl::Glazing{dl::GlazingModel::Fresnel, 0.88, 1.52},
+                                  dl::Glazing{dl::GlazingModel::TregenzaSharples, 0.8788, 1.52}}) {
+    dl::SceneGeometry g;
+    add_horizontal_pane(g, 1000.0, 1.0, pane);
+    const dl::RayScene scene(g);
+    const std::vector<dl::SamplePoint> pts{{{0, 0, 0}, {0, 0, 1}}};
+    const double L = 1000.0, expected = kPi * L * pane.diffuse_transmittance();
+    dl::TransferSettings s;
+    s.rays = 4096;
+    s.bounces = 0;
+    s.sky_patches = 4;
+    const auto r = dl::compute_transfer(scene, pts, s);
+    EXPECT_NEAR(dl::illuminance_lx(r.sensors, 0, uniform_sky_coefficients(L, 3), 0.0), expected, kRayRelTolerance * expected)
+        << dl::to_string(pane.model);
+    const std::vector<double> patch_L(static_cast<std::size_t>(dl::SkyPatches(4).count()), L);
+    EXPECT_NEAR(kPi * r.sensors_direct_patches.transferred_luminance_cd_m2(0, patch_L), expected, 2e-3 * expected);
+    dl::ReferenceSky sky;
+    sky.sky_luminance_cd_m2 = [L](const Vec3&) { return L; };
+    dl::ReferenceSettings rs;
+    rs.paths = 100000;
+    const auto ref = dl::reference_illuminance(scene, pts, sky, rs);
+    EXPECT_NEAR(ref.parts[0].sky_lx, expected, 4.0 * ref.standard_error_lx[0] + 1e-3 * expected);
+  }
+}
+
+TEST(TransferGlazing, BadGlazingIsRejected) {
+  dl::SceneGeometry g;
+  add_horizontal_pane(g, 1.0, 1.0, {dl::GlazingModel::Fresnel, 0.88, 1.52});
+  dl::SceneGeometry bad_index = g;
+  bad_index.triangle_glazing[0] = 3;
+  EXPECT_THROW(dl::RayScene scene(bad_index), dl::InvalidArgument);
+  dl::SceneGeometry bad_size = g;
+  bad_size.triangle_glazing.pop_back();
+  EXPECT_THROW(dl::RayScene scene(bad_size), dl::InvalidArgument);
+  dl::SceneGeometry bad_tau = g;
+  bad_tau.glazings[0].normal_transmittance = 0.99;  // beyond a lossless n = 1.52 pane
+  EXPECT_THROW(dl::RayScene scene(bad_tau), dl::InvalidArgument);
+  // Panes alone: nothing blocks, the scene is not empty, panes are not refined.
+  const dl::RayScene panes_only(g);
+  EXPECT_FALSE(panes_only.empty());
+  EXPECT_EQ(dl::refine_geometry(g, 0.1).triangles.size(), g.triangles.size());
+}

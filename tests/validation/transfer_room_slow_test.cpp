@@ -25,7 +25,7 @@ TEST(TransferRoom, DefaultsAgainstBruteForce) {
   const auto all = apps::read_sensors_csv(dir + "sidelit_room_sensors.csv", dl::UpAxis::PosZ, 0.0);
   std::vector<dl::SamplePoint> pts;
   for (std::size_t i = 0; i < all.size(); i += 8) pts.push_back({all[i].position, all[i].normal});
-  const dl::SceneGeometry g{mesh.positions, mesh.normals, mesh.triangles, mesh.triangle_reflectances()};
+  const dl::SceneGeometry g = mesh.geometry();
   const auto t = dl::compute_sensor_transfer(g, pts, {});
   const double E_h = 7.0 * dl::kPi / 9.0 * kLz, Lg = 0.2 * E_h / dl::kPi;
   std::vector<double> c(9, 0.0);

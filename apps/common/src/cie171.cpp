@@ -1,4 +1,4 @@
-// CIE 171:2006 daylight test cases 5.9, 5.11, 5.13, 5.14: scenes, points, skies, published values and the
+// CIE 171:2006 daylight test cases 5.9–5.14: scenes, points, skies, published values and the
 // independent reference quadrature (cie171.hpp).
 
 #include "apps/cie171.hpp"
@@ -68,6 +68,14 @@ void add_wall(dl::SceneGeometry& g, int ia, int ib, double fixed, double a0, dou
   rect(ha1, a1, hb0, hb1);  // right
 }
 
+// The pane of 5.10/5.12 [CIE171, §5.10], for the quadrature (the scene's pane is dl::Glazing's own code).
+double cie_pane_transmittance(double c) {
+  const double t = -0.028378 + 3.156075 * c - 3.058376 * c * c - 1.428919 * std::pow(c, 3) + 4.014235 * std::pow(c, 4) -
+                   1.775827 * std::pow(c, 5);
+  return std::max(t, 0.0);
+}
+double cie_pane_normal_transmittance() { return cie_pane_transmittance(1.0); }
+
 double integrate(const std::function<double(double)>& f, double a, double b, double tol) {
   if (!(b > a)) return 0.0;
   return boost::math::quadrature::gauss_kronrod<double, 15>::integrate(f, a, b, 18, tol);
@@ -99,6 +107,10 @@ std::vector<Case> cases() {
       {"5.13 1m", Test::Overhang, 1.0, 3.0, 1.0, 2.0, 1.0},
       {"5.13 2m", Test::Overhang, 1.0, 3.0, 1.0, 2.0, 2.0},
       {"5.14", Test::Obstruction, 1.0, 3.0, 1.0, 2.0, 0.0},
+      {"5.10 1x1", Test::RoofOpening, 1.5, 2.5, 1.5, 2.5, 0.0, true},
+      {"5.10 4x4", Test::RoofOpening, 0.0, 4.0, 0.0, 4.0, 0.0, true},
+      {"5.12 2x1", Test::FacadeOpening, 1.0, 3.0, 1.0, 2.0, 0.0, true},
+      {"5.12 4x3", Test::FacadeOpening, 0.0, 4.0, 0.0, 3.0, 0.0, true},
   };
 }
 
@@ -137,6 +149,14 @@ dl::SceneGeometry scene(const Case& c) {
     add_wall(g, 0, 1, kRoomZ, -kEndless, kRoomX + kEndless, -c.overhang_depth_m, 0.0, {0, 0, -1});
   if (c.test == Test::Obstruction)
     add_wall(g, 0, 2, -kObstructionDistance, -kEndless, kRoomX + kEndless, 0.0, kObstructionHeight, {0, 1, 0});
+  if (c.glazed) {
+    const std::size_t before = g.triangles.size();
+    if (c.test == Test::RoofOpening) add_wall(g, 0, 1, kRoomZ, c.x0, c.x1, c.lo, c.hi, {0, 0, -1});
+    else add_wall(g, 0, 2, 0.0, c.x0, c.x1, c.lo, c.hi, {0, 1, 0});
+    g.glazings.push_back({dl::GlazingModel::TregenzaSharples, cie_pane_normal_transmittance(), 1.52});
+    g.triangle_glazing.assign(g.triangles.size(), -1);
+    for (std::size_t t = before; t < g.triangles.size(); ++t) g.triangle_glazing[t] = 0;
+  }
   return g;
 }
 
@@ -173,7 +193,8 @@ double reference_percent(const Case& c, const Point& pt, const dl::Sky& sky, dou
       const Vec3 d{x - P.x, y - P.y, h};
       const double r2 = glm::dot(d, d), r = std::sqrt(r2);
       const Vec3 w = d / r;
-      return sky.luminance_cd_m2(w) * std::max(0.0, glm::dot(n, w)) * (h / r) / r2;
+      const double tau = c.glazed ? cie_pane_transmittance(h / r) : 1.0;
+      return tau * sky.luminance_cd_m2(w) * std::max(0.0, glm::dot(n, w)) * (h / r) / r2;
     };
     const double t = h / s.z;
     const double xc = P.x + t * s.x, yc = P.y + t * s.y;  // the sun's image in the opening plane
@@ -214,7 +235,8 @@ double reference_percent(const Case& c, const Point& pt, const dl::Sky& sky, dou
       const double r2 = glm::dot(d, d), r = std::sqrt(r2);
       const Vec3 w = d / r;
       const double L = k == Kind::Sky ? sky.luminance_cd_m2(w) : Lg;
-      return L * std::max(0.0, glm::dot(n, w)) * (py / r) / r2;
+      const double tau = c.glazed ? cie_pane_transmittance(py / r) : 1.0;
+      return tau * L * std::max(0.0, glm::dot(n, w)) * (py / r) / r2;
     };
     const double t = py / -s.y;  // s points south (s_y < 0)
     const double xc = P.x + t * s.x, zc = P.z + t * s.z;
@@ -303,6 +325,12 @@ std::vector<Published> published_values() {
   const char* names[] = {"G'", "H'", "I'", "J'", "K'", "L'", "M'", "N'"};
   const double erc[] = {0.38, 0.53, 0.75, 1.08, 1.56, 2.14, 2.40, 1.24};
   for (int i = 0; i < 8; ++i) v.push_back({"5.11 2x1", names[i], -1, erc[i], "ERC"});
+  // [CIE171, tests 5.10 and 5.12 tables, sky type 1]: the glazed openings.
+  v.push_back({"5.10 1x1", "A", 1, 0.15, "SC"});
+  v.push_back({"5.10 1x1", "J", 1, 3.78, "SC"});
+  v.push_back({"5.12 2x1", "D", 1, 1.33, "SC+ERC"});
+  v.push_back({"5.12 2x1", "J", 1, 2.79, "SC"});
+  v.push_back({"5.12 2x1", "N", 1, 2.16, "SC"});
   return v;
 }
 

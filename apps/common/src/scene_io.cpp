@@ -46,6 +46,23 @@ std::vector<TriangleOptics> Mesh::triangle_optics() const {
   return out;
 }
 
+dl::SceneGeometry Mesh::geometry() const {
+  dl::SceneGeometry g{positions, normals, triangles, triangle_reflectances(), {}, {}};
+  std::vector<std::int32_t> pane_of(materials.size(), -1);
+  for (std::size_t m = 0; m < materials.size(); ++m)
+    if (materials[m].kind == MaterialKind::Glass) {
+      pane_of[m] = static_cast<std::int32_t>(g.glazings.size());
+      g.glazings.push_back({glass_model, materials[m].transmittance, materials[m].ior});
+    }
+  if (g.glazings.empty()) return g;
+  g.triangle_glazing.assign(triangles.size(), -1);
+  for (std::size_t t = 0; t < triangles.size(); ++t) {
+    const int m = t < triangle_material.size() ? triangle_material[t] : -1;
+    if (m >= 0 && static_cast<std::size_t>(m) < materials.size()) g.triangle_glazing[t] = pane_of[static_cast<std::size_t>(m)];
+  }
+  return g;
+}
+
 std::vector<std::size_t> Mesh::material_use() const {
   std::vector<std::size_t> use(materials.size(), 0);
   for (int m : triangle_material)
@@ -280,6 +297,27 @@ Mesh load_scene_from_memory(std::string_view bytes, SceneFormat format, const st
     throw dl::InvalidArgument("scene '" + name + "' has no triangles" +
                               (read > 0 ? " left: all " + std::to_string(read) + " are degenerate (zero area)" : std::string{}));
   warn_defaulted_materials(mesh.materials, mesh.material_use(), &rep.warnings);
+  mesh.glass_model = options.glass_model;
+  const auto use = mesh.material_use();
+  for (std::size_t i = 0; i < mesh.materials.size(); ++i) {
+    Material& m = mesh.materials[i];
+    if (use[i] == 0) continue;
+    if (m.kind == MaterialKind::Translucent)
+      rep.warnings.push_back("material '" + m.name + "' is translucent (τ " + dl::format_value(m.transmittance) +
+                             "): diffuse transmission is not simulated yet, it is opaque with ρ " +
+                             dl::format_value(m.reflectance));
+    if (m.kind != MaterialKind::Glass) continue;
+    // A Fresnel pane reflects at its two surfaces even without absorption: τ_n ≤ (1 − r)/(1 + r).
+    const double hi = options.glass_model == dl::GlazingModel::Fresnel ? dl::fresnel_max_transmittance(m.ior) : 1.0;
+    if (m.transmittance > hi) {
+      rep.warnings.push_back("material '" + m.name + "': glass transmittance " + dl::format_value(m.transmittance) +
+                             " exceeds " + dl::format_value(hi) + ", the most a " + dl::to_string(options.glass_model) +
+                             " pane of index " + dl::format_value(m.ior) + " transmits (its two surfaces reflect): using " +
+                             dl::format_value(hi));
+      m.transmittance = hi;
+      m.source.transmittance.detail += " (limited to the lossless pane's " + dl::format_value(hi) + ")";
+    }
+  }
   // Embree traces in single precision: far from the origin a model loses detail (float steps 6 cm at 5e5 m).
   const Bounds b = mesh.bounds();
   const double far = std::max({std::abs(b.lo.x), std::abs(b.lo.y), std::abs(b.lo.z), std::abs(b.hi.x), std::abs(b.hi.y), std::abs(b.hi.z)});

@@ -23,6 +23,11 @@ void SceneFrameOptions::add_to(CLI::App& app) {
   app.add_option("--materials", materials,
                  "Materials table CSV (columns name, kind opaque|glass|translucent, reflectance, transmittance, optional "
                  "ior, double_sided): overrides the scene file's materials by name");
+  app.add_option("--glass-model", glass_model,
+                 "Angular transmittance of glass materials: fresnel (a clear pane of the material's index with the absorption "
+                 "that gives its normal-incidence transmittance, as Radiance's glass) or tregenza-sharples (the clear-glass "
+                 "polynomial of CIE 171:2006, scaled to it)")
+      ->capture_default_str();
 }
 
 void SceneFrameOptions::validate() const {
@@ -30,6 +35,8 @@ void SceneFrameOptions::validate() const {
   if (up != "auto" && up != "y" && up != "z") throw dl::InvalidArgument("--up = '" + up + "' (valid: auto, y, z)");
   dl::require_in_range("--north", north_deg, -360.0, 360.0, "°");
   (void)length_unit_m(units, "--units");
+  if (glass_model != "fresnel" && glass_model != "tregenza-sharples")
+    throw dl::InvalidArgument("--glass-model = '" + glass_model + "' (valid: fresnel, tregenza-sharples)");
 }
 
 dl::UpAxis SceneFrameOptions::up_axis() const {
@@ -45,6 +52,7 @@ Mesh SceneFrameOptions::load(SceneLoadReport* report) const {
   validate();
   SceneLoadOptions options;
   options.unit_m = unit_m();
+  options.glass_model = dl::parse_glazing_model(glass_model);
   if (!materials.empty()) options.material_table = read_material_table(materials);
   return load_scene(scene, up_axis(), north_rad(), options, report);
 }
@@ -67,6 +75,7 @@ nlohmann::ordered_json SceneFrameOptions::summary_json(const Mesh& mesh) const {
   j["north_deg"] = north_deg;
   j["units"] = units;
   j["materials_table"] = materials.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(materials);
+  j["glass_model"] = glass_model;
   j["bounding_box_m"] = {{"frame", "world ENU (x east, y north, z up)"},
                          {"min", {b.lo.x, b.lo.y, b.lo.z}},
                          {"max", {b.hi.x, b.hi.y, b.hi.z}},

@@ -131,6 +131,16 @@ std::uint64_t transfer_key(const Mesh& mesh, const std::vector<Sensor>& sensors,
   h.add_values(std::span<const std::array<std::uint32_t, 3>>(mesh.triangles));
   const auto rho = mesh.triangle_reflectances();
   h.add_values(std::span<const double>(rho));
+  // The panes (none in an unglazed scene, whose key is therefore what it was).
+  const dl::SceneGeometry g = mesh.geometry();
+  if (!g.glazings.empty()) {
+    h.add_string("glazing");
+    for (const dl::Glazing& gl : g.glazings) {
+      const double v[3] = {static_cast<double>(gl.model), gl.normal_transmittance, gl.refractive_index};
+      h.add(v, sizeof v);
+    }
+    h.add_values(std::span<const std::int32_t>(g.triangle_glazing));
+  }
   for (const Sensor& s : sensors) {
     h.add(&s.position, sizeof s.position);
     h.add(&s.normal, sizeof s.normal);

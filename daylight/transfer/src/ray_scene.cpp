@@ -28,9 +28,20 @@ RayScene::RayScene(const SceneGeometry& geometry) : m_impl(std::make_unique<Impl
   if (g.triangle_reflectance.size() != g.triangles.size())
     throw InvalidArgument("scene geometry: " + std::to_string(g.triangle_reflectance.size()) +
                           " reflectances for " + std::to_string(g.triangles.size()) + " triangles");
-  for (double rho : g.triangle_reflectance) {
+  if (!g.triangle_glazing.empty() && g.triangle_glazing.size() != g.triangles.size())
+    throw InvalidArgument("scene geometry: " + std::to_string(g.triangle_glazing.size()) + " glazing indices for " +
+                          std::to_string(g.triangles.size()) + " triangles (none or one per triangle)");
+  for (std::size_t t = 0; t < g.triangle_glazing.size(); ++t) {
+    const std::int32_t k = g.triangle_glazing[t];
+    if (k < -1 || k >= static_cast<std::int32_t>(g.glazings.size()))
+      throw InvalidArgument("scene geometry: triangle " + std::to_string(t) + " has glazing index " + std::to_string(k) +
+                            " out of range [−1, " + std::to_string(g.glazings.size()) + ")");
+  }
+  for (const Glazing& gl : g.glazings) gl.validate();
+  for (std::size_t t = 0; t < g.triangles.size(); ++t) {
+    const double rho = g.triangle_reflectance[t];
     require_in_range("triangle reflectance", rho, 0.0, 1.0);
-    if (rho > 0.0) s.any_reflectance = true;
+    if (rho > 0.0 && !g.is_glazing(t)) s.any_reflectance = true;
   }
   for (const auto& t : g.triangles)
     for (auto v : t)
@@ -65,26 +76,73 @@ RayScene::RayScene(const SceneGeometry& geometry) : m_impl(std::make_unique<Impl
   s.device = rtcNewDevice(nullptr);
   if (!s.device) throw std::runtime_error("Embree: cannot create a device (error " +
                                           std::to_string(static_cast<int>(rtcGetDeviceError(nullptr))) + ")");
-  s.scene = rtcNewScene(s.device);
-  rtcSetSceneFlags(s.scene, RTC_SCENE_FLAG_ROBUST);
-  rtcSetSceneBuildQuality(s.scene, RTC_BUILD_QUALITY_HIGH);
-  RTCGeometry geom = rtcNewGeometry(s.device, RTC_GEOMETRY_TYPE_TRIANGLE);
-  auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                                         3 * sizeof(float), g.positions.size()));
-  for (std::size_t v = 0; v < g.positions.size(); ++v) {
-    vb[3 * v] = static_cast<float>(g.positions[v].x);
-    vb[3 * v + 1] = static_cast<float>(g.positions[v].y);
-    vb[3 * v + 2] = static_cast<float>(g.positions[v].z);
+  std::vector<std::uint32_t> opaque, panes;
+  for (std::size_t t = 0; t < g.triangles.size(); ++t) (g.is_glazing(t) ? panes : opaque).push_back(static_cast<std::uint32_t>(t));
+  // One Embree scene of the given triangles (all vertices: the indices stay the file's).
+  auto build = [&](const std::vector<std::uint32_t>& tris) {
+    RTCScene scene = rtcNewScene(s.device);
+    rtcSetSceneFlags(scene, RTC_SCENE_FLAG_ROBUST);
+    rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_HIGH);
+    if (tris.empty()) {
+      rtcCommitScene(scene);
+      return scene;
+    }
+    RTCGeometry geom = rtcNewGeometry(s.device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                           3 * sizeof(float), g.positions.size()));
+    for (std::size_t v = 0; v < g.positions.size(); ++v) {
+      vb[3 * v] = static_cast<float>(g.positions[v].x);
+      vb[3 * v + 1] = static_cast<float>(g.positions[v].y);
+      vb[3 * v + 2] = static_cast<float>(g.positions[v].z);
+    }
+    auto* ib = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                              3 * sizeof(unsigned), tris.size()));
+    for (std::size_t i = 0; i < tris.size(); ++i)
+      for (int k = 0; k < 3; ++k) ib[3 * i + static_cast<std::size_t>(k)] = g.triangles[tris[i]][static_cast<std::size_t>(k)];
+    rtcCommitGeometry(geom);
+    rtcAttachGeometry(scene, geom);
+    rtcReleaseGeometry(geom);
+    rtcCommitScene(scene);
+    return scene;
+  };
+  // An empty opaque scene still answers queries (nothing blocks): scenes of panes alone are valid.
+  s.scene = build(opaque);
+  if (!panes.empty()) {
+    s.glass = build(panes);
+    s.glass_triangle = std::move(panes);
+    s.opaque_triangle = std::move(opaque);
   }
-  auto* ib = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                                            3 * sizeof(unsigned), g.triangles.size()));
-  for (std::size_t t = 0; t < g.triangles.size(); ++t)
-    for (int k = 0; k < 3; ++k) ib[3 * t + static_cast<std::size_t>(k)] = g.triangles[t][static_cast<std::size_t>(k)];
-  rtcCommitGeometry(geom);
-  rtcAttachGeometry(s.scene, geom);
-  rtcReleaseGeometry(geom);
-  rtcCommitScene(s.scene);
   if (rtcGetDeviceError(s.device) != RTC_ERROR_NONE) throw std::runtime_error("Embree: scene build failed");
+}
+
+double RayScene::Impl::pane_transmittance(const RTCRay& ray, int* panes_out) const {
+  if (panes_out) *panes_out = 0;
+  if (!glass || !(ray.tfar > ray.tnear)) return 1.0;
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  const Vec3 d{ray.dir_x, ray.dir_y, ray.dir_z};
+  const double len = glm::length(d);
+  if (!(len > 0.0)) return 1.0;
+  const float step = static_cast<float>(epsilon_m / len);
+  const auto& g = geometry;
+  double tau = 1.0;
+  float t0 = ray.tnear;
+  for (int k = 0; k < kMaxPanes && tau > 0.0; ++k) {
+    RTCRayHit rh;
+    rh.ray = ray;
+    rh.ray.tnear = t0;
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(glass, &ctx, &rh);
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) break;
+    const std::uint32_t tri = glass_triangle[rh.hit.primID];
+    const double c = std::abs(glm::dot(d, face_normal[tri])) / len;
+    tau *= g.glazings[static_cast<std::size_t>(g.triangle_glazing[tri])].transmittance(c);
+    if (panes_out) ++*panes_out;
+    t0 = rh.ray.tfar + step;
+    if (!(t0 < ray.tfar)) break;
+  }
+  return tau;
 }
 
 RayScene::~RayScene() = default;
@@ -97,6 +155,7 @@ Vec3 RayScene::bounds_min() const { return m_impl->lo; }
 Vec3 RayScene::bounds_max() const { return m_impl->hi; }
 double RayScene::ray_epsilon_m() const { return m_impl->epsilon_m; }
 bool RayScene::any_reflectance() const { return m_impl->any_reflectance; }
+bool RayScene::any_glazing() const { return m_impl->glass != nullptr; }
 
 void RayScene::occluded_raw(std::span<const std::array<float, 3>> origins,
                             std::span<const std::array<float, 3>> directions, std::span<std::uint8_t> out,
@@ -139,12 +198,17 @@ SceneGeometry refine_geometry(const SceneGeometry& g, double max_edge_m) {
     index.emplace(key, id);
     return id;
   };
+  if (!g.triangle_glazing.empty() && g.triangle_glazing.size() != g.triangles.size())
+    throw InvalidArgument("refine_geometry: glazing indices must be none or one per triangle");
+  out.glazings = g.glazings;
   for (std::size_t t = 0; t < g.triangles.size(); ++t) {
     const auto& tri = g.triangles[t];
     const Vec3 a = g.positions.at(tri[0]), b = g.positions.at(tri[1]), c = g.positions.at(tri[2]);
     const Vec3 na = g.normals.at(tri[0]), nb = g.normals.at(tri[1]), nc = g.normals.at(tri[2]);
     const double longest = std::max({glm::length(b - a), glm::length(c - b), glm::length(a - c)});
-    const int m = std::max(1, static_cast<int>(std::ceil(longest / max_edge_m - 1e-9)));
+    const bool pane = g.is_glazing(t);
+    const int m = pane ? 1 : std::max(1, static_cast<int>(std::ceil(longest / max_edge_m - 1e-9)));
+    const std::size_t before = out.triangles.size();
     // Vertex (i, j) of the subdivision: a + (i/m)(b − a) + (j/m)(c − a), i + j ≤ m.
     auto at = [&](int i, int j) {
       const double u = static_cast<double>(i) / m, v = static_cast<double>(j) / m, w = 1.0 - u - v;
@@ -161,6 +225,7 @@ SceneGeometry refine_geometry(const SceneGeometry& g, double max_edge_m) {
           out.triangle_reflectance.push_back(g.triangle_reflectance.at(t));
         }
       }
+    if (!g.triangle_glazing.empty()) out.triangle_glazing.insert(out.triangle_glazing.end(), out.triangles.size() - before, g.triangle_glazing[t]);
   }
   return out;
 }

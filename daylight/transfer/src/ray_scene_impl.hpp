@@ -16,15 +16,32 @@ struct RayScene::Impl {
   SceneGeometry geometry;
   std::vector<Vec3> face_normal;  // unit, counter-clockwise
   RTCDevice device = nullptr;
-  RTCScene scene = nullptr;
+  RTCScene scene = nullptr;  // the opaque triangles: what blocks rays
+  RTCScene glass = nullptr;  // the panes (SceneGeometry::glazings), nullptr when there are none
+  std::vector<std::uint32_t> opaque_triangle;  // primID in `scene` → triangle (empty: the identity)
+  std::vector<std::uint32_t> glass_triangle;   // primID in `glass` → triangle
   Vec3 lo{0.0}, hi{0.0};
   double epsilon_m = 1e-5;
   bool any_reflectance = false;
 
   ~Impl() {
+    if (glass) rtcReleaseScene(glass);
     if (scene) rtcReleaseScene(scene);
     if (device) rtcReleaseDevice(device);
   }
+
+  std::uint32_t triangle_of(unsigned prim_id) const {
+    return opaque_triangle.empty() ? prim_id : opaque_triangle[prim_id];
+  }
+
+  // The product of τ(θ) of the panes the ray crosses between its tnear and tfar (after rtcOccluded1M of an
+  // unblocked ray: its whole length; after rtcIntersect1M: up to the opaque hit). 1 without panes. Panes are
+  // found one after the other by closest-hit queries on `glass`, each next query starting ε past the last
+  // pane (so a ray through the shared edge of two triangles of one pane counts it once; panes of a
+  // double-glazing unit, millimetres apart, both count). At most kMaxPanes panes per ray.
+  static constexpr int kMaxPanes = 64;
+  // panes_out (optional): how many panes the ray crossed.
+  double pane_transmittance(const RTCRay& ray, int* panes_out = nullptr) const;
 
   // Slab test: can a ray from o along d (t > 0) meet the (slightly enlarged) scene box?
   bool may_hit(const Vec3& o, const Vec3& d) const {

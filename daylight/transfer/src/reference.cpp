@@ -32,7 +32,8 @@ double sun_sample_visible(const RayScene::Impl& impl, const Vec3& o, const Vec3&
   set_ray(r, o, d);
   rtcOccluded1(impl.scene, &ctx, &r);
   ++rays;
-  return r.tfar < 0.0f ? 0.0 : 1.0;
+  if (r.tfar < 0.0f) return 0.0;
+  return impl.glass ? impl.pane_transmittance(r) : 1.0;  // × τ(θ) of the panes on the way
 }
 
 }  // namespace
@@ -96,14 +97,18 @@ ReferenceResult reference_illuminance(const RayScene& scene, std::span<const Sam
               rtcIntersect1(impl.scene, &ctx, &rh);
               ++rays;
               hit = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+              if (impl.glass) {  // panes before the hit (or on the way out): the path carries their τ
+                throughput *= impl.pane_transmittance(rh.ray);
+                if (throughput == 0.0) break;
+              }
             }
             if (!hit) {
               const double L = d.z > 0.0 ? sky.sky_luminance_cd_m2(d) : sky.ground_luminance_cd_m2;
-              if (depth == 0) (d.z > 0.0 ? e_sky : e_ground) = L;
+              if (depth == 0) (d.z > 0.0 ? e_sky : e_ground) = throughput * L;
               else e_inter += throughput * L;
               break;
             }
-            const std::size_t tri = rh.hit.primID;
+            const std::size_t tri = impl.triangle_of(rh.hit.primID);
             const double rho = g.triangle_reflectance[tri];
             const Vec3 fn = impl.face_normal[tri];
             if (depth >= s.bounces || rho <= 0.0 || glm::dot(d, fn) >= 0.0) break;  // black / back face / depth

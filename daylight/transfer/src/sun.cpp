@@ -39,11 +39,11 @@ void check_sun(const Vec3& s, double radius_rad, const SunSettings& settings) {
 double disc_visibility(const RayScene::Impl& impl, const Vec3& o, const Vec3& s, const Vec3& b1, const Vec3& b2,
                        double cos_r, int K, std::vector<RTCRay>& rays, std::uint64_t& traced) {
   rays.clear();
-  int visible = 0;
+  double visible = 0.0;
   for (int k = 0; k < K; ++k) {
     const Vec3 d = disc_direction(s, b1, b2, cos_r, k, K);
     if (!impl.may_hit(o, d)) {
-      ++visible;
+      visible += 1.0;
       continue;
     }
     rays.emplace_back();
@@ -54,9 +54,10 @@ double disc_visibility(const RayScene::Impl& impl, const Vec3& o, const Vec3& s,
     rtcInitIntersectContext(&ctx);
     rtcOccluded1M(impl.scene, &ctx, rays.data(), static_cast<unsigned>(rays.size()), sizeof(RTCRay));
     traced += rays.size();
-    for (const RTCRay& r : rays) visible += r.tfar < 0.0f ? 0 : 1;
+    for (const RTCRay& r : rays)
+      if (r.tfar >= 0.0f) visible += impl.glass ? impl.pane_transmittance(r) : 1.0;  // × τ(θ_sun) of panes
   }
-  return static_cast<double>(visible) / K;
+  return visible / K;
 }
 
 // The sun's disc seen from many origins in one Embree stream call (the rays are coherent: K directions
@@ -87,7 +88,7 @@ void batch_disc_visibility(const RayScene::Impl& impl, std::span<const Vec3> ori
   rtcOccluded1M(impl.scene, &ctx, rays.data(), static_cast<unsigned>(rays.size()), sizeof(RTCRay));
   traced += rays.size();
   for (std::size_t j = 0; j < rays.size(); ++j)
-    if (rays[j].tfar >= 0.0f) vis[owner[j]] += inv_k;
+    if (rays[j].tfar >= 0.0f) vis[owner[j]] += impl.glass ? inv_k * impl.pane_transmittance(rays[j]) : inv_k;
 }
 
 }  // namespace
@@ -120,8 +121,9 @@ void sun_visibility(const RayScene& scene, std::span<const SamplePoint> points, 
 
 namespace {
 
-// Cosine-distributed rays from (o, n) with the per-point seed; calls hit(triangle, u, v, position) for
-// every front-face hit of a triangle with ρ > 0.
+// Cosine-distributed rays from (o, n) with the per-point seed; calls on_hit(triangle, u, v, τ) for every
+// front-face hit of a triangle with ρ > 0 (τ: of the panes on the way, 1 without; hits behind panes of
+// τ = 0 are dropped).
 // With `support` (a mesh vertex v of it), ray k starts at its own point of the vertex's support
 // (support_origin, ray_scene_impl.hpp) instead of at o.
 template <class F>
@@ -148,11 +150,12 @@ void gather_hits(const RayScene::Impl& impl, const Vec3& o, const Vec3& n, int r
   rtcIntersect1M(impl.scene, &ctx, hits.data(), static_cast<unsigned>(hits.size()), sizeof(RTCRayHit));
   for (const RTCRayHit& rh : hits) {
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;
-    const std::uint32_t tri = rh.hit.primID;
+    const std::uint32_t tri = impl.triangle_of(rh.hit.primID);
     const double rho = impl.geometry.triangle_reflectance[tri];
     const Vec3 d{rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z};
     if (rho <= 0.0 || glm::dot(d, impl.face_normal[tri]) >= 0.0) continue;  // black / back face
-    on_hit(tri, rh.hit.u, rh.hit.v);
+    const double tau = impl.glass ? impl.pane_transmittance(rh.ray) : 1.0;
+    if (tau > 0.0) on_hit(tri, rh.hit.u, rh.hit.v, static_cast<float>(tau));
   }
 }
 
@@ -243,10 +246,13 @@ SunBounceGather::SunBounceGather(const RayScene& scene, std::span<const SamplePo
   const double eps = scene.ray_epsilon_m();
   std::vector<std::vector<SurfaceHit>> per_point(points.size());
   std::vector<std::vector<SurfaceHit>> per_vertex;
+  const bool glass = impl.glass != nullptr;
+  std::vector<std::vector<float>> per_point_tau(glass ? points.size() : 0), per_vertex_tau;
   VertexSupport support;  // the vertices' gathers start over their supports (ray_scene_impl.hpp)
   if (bounces >= 2) {
     vertex_ray_origins(scene, m_vertex_origin, m_vertex_normal);
     per_vertex.resize(m_vertex_origin.size());
+    if (glass) per_vertex_tau.resize(m_vertex_origin.size());
     support = vertex_support(impl.geometry);
   }
   tbb::task_arena arena(resolve_threads(threads));
@@ -270,14 +276,20 @@ SunBounceGather::SunBounceGather(const RayScene& scene, std::span<const SamplePo
         std::vector<Vec3> dirs(static_cast<std::size_t>(rays));
         std::vector<RTCRayHit> hits;
         for (std::size_t p = r.begin(); p != r.end(); ++p) gather_hits(impl, m_point_origin[p], m_point_normal[p], rays, point_seed(seed, kStreamSunGather, p), dirs, hits,
-                      [&](std::uint32_t tri, float u, float v) { per_point[p].push_back(SurfaceHit{tri, u, v}); });
+                      [&](std::uint32_t tri, float u, float v, float tau) {
+                        per_point[p].push_back(SurfaceHit{tri, u, v});
+                        if (glass) per_point_tau[p].push_back(tau);
+                      });
       });
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, per_vertex.size(), 16), [&](const tbb::blocked_range<std::size_t>& r) {
       std::vector<Vec3> dirs(static_cast<std::size_t>(m_vertex_rays));
       std::vector<RTCRayHit> hits;
       for (std::size_t v = r.begin(); v != r.end(); ++v)
         gather_hits(impl, m_vertex_origin[v], m_vertex_normal[v], m_vertex_rays, point_seed(seed, kStreamSunGather + 16, v), dirs,
-                    hits, [&](std::uint32_t tri, float u, float w) { per_vertex[v].push_back(SurfaceHit{tri, u, w}); },
+                    hits, [&](std::uint32_t tri, float u, float w, float tau) {
+                      per_vertex[v].push_back(SurfaceHit{tri, u, w});
+                      if (glass) per_vertex_tau[v].push_back(tau);
+                    },
                     &support, v);
     });
   });
@@ -285,10 +297,12 @@ SunBounceGather::SunBounceGather(const RayScene& scene, std::span<const SamplePo
   for (std::size_t p = 0; p < points.size(); ++p) m_offsets[p + 1] = m_offsets[p] + per_point[p].size();
   m_hits.reserve(m_offsets.back());
   for (auto& v : per_point) m_hits.insert(m_hits.end(), v.begin(), v.end());
+  for (auto& v : per_point_tau) m_hit_tau.insert(m_hit_tau.end(), v.begin(), v.end());
   m_vertex_offsets.assign(per_vertex.size() + 1, 0);
   for (std::size_t v = 0; v < per_vertex.size(); ++v) m_vertex_offsets[v + 1] = m_vertex_offsets[v] + per_vertex[v].size();
   m_vertex_hits.reserve(m_vertex_offsets.back());
   for (auto& v : per_vertex) m_vertex_hits.insert(m_vertex_hits.end(), v.begin(), v.end());
+  for (auto& v : per_vertex_tau) m_vertex_hit_tau.insert(m_vertex_hit_tau.end(), v.begin(), v.end());
 }
 
 void SunBounceGather::evaluate(const Vec3& s, double E_vn_lx, double radius_rad, const SunSettings& settings,
@@ -307,6 +321,11 @@ void SunBounceGather::evaluate(const Vec3& s, double E_vn_lx, double radius_rad,
   const double inv_n = 1.0 / m_rays, inv_nv = 1.0 / m_vertex_rays;
   const auto& g = impl.geometry;
   const double eps = m_scene->ray_epsilon_m();
+  // ρ of a stored vertex hit k, times τ of the panes on the way to it.
+  auto vertex_weight = [&](std::size_t k) {
+    const double rho = g.triangle_reflectance[m_vertex_hits[k].triangle];
+    return m_vertex_hit_tau.empty() ? rho : rho * static_cast<double>(m_vertex_hit_tau[k]);
+  };
   tbb::task_arena arena(resolve_threads(settings.threads));
   // Which triangles can be sunlit this frame: those within two rings of a mesh vertex that sees the sun
   // (one ray per vertex, disc centre). Stored hits on the others get no shadow ray (E_d = 0): exact unless a
@@ -367,12 +386,13 @@ void SunBounceGather::evaluate(const Vec3& s, double E_vn_lx, double radius_rad,
           double sum = 0.0;
           const std::span<const SurfaceHit> hits(m_vertex_hits.data() + m_vertex_offsets[v],
                                                  m_vertex_offsets[v + 1] - m_vertex_offsets[v]);
+          const std::size_t first = m_vertex_offsets[v];
           if (!settings.exact_vertex_hits) {
-            for (const SurfaceHit& h : hits)
-              sum += g.triangle_reflectance[h.triangle] * interpolate(impl, e_direct, h.triangle, h.u, h.v);
+            for (std::size_t k = 0; k < hits.size(); ++k)
+              sum += vertex_weight(first + k) * interpolate(impl, e_direct, hits[k].triangle, hits[k].u, hits[k].v);
           } else {
             direct_at_hits(impl, hits, s, E_vn_lx, eps, b1, b2, cos_r, settings.disc_samples, may_be_lit, lit_hits, traced);
-            for (std::size_t k = 0; k < hits.size(); ++k) sum += g.triangle_reflectance[hits[k].triangle] * lit_hits.direct[k];
+            for (std::size_t k = 0; k < hits.size(); ++k) sum += vertex_weight(first + k) * lit_hits.direct[k];
           }
           e_prev[v] = sum * inv_nv;
           e_ind[v] = e_prev[v];
@@ -384,7 +404,7 @@ void SunBounceGather::evaluate(const Vec3& s, double E_vn_lx, double radius_rad,
             double sum = 0.0;
             for (std::size_t k = m_vertex_offsets[v]; k < m_vertex_offsets[v + 1]; ++k) {
               const SurfaceHit& h = m_vertex_hits[k];
-              sum += g.triangle_reflectance[h.triangle] * interpolate(impl, e_prev, h.triangle, h.u, h.v);
+              sum += vertex_weight(k) * interpolate(impl, e_prev, h.triangle, h.u, h.v);
             }
             e_next[v] = sum * inv_nv;
           }
@@ -397,24 +417,32 @@ void SunBounceGather::evaluate(const Vec3& s, double E_vn_lx, double radius_rad,
       LitHits lit_hits;
       std::uint64_t traced = 0;
       std::vector<SurfaceHit> retraced;
+      std::vector<float> retraced_tau;
       std::vector<Vec3> dirs(m_store_point_hits ? 0 : static_cast<std::size_t>(m_rays));
       std::vector<RTCRayHit> rtc_hits;
       for (std::size_t p = r.begin(); p != r.end(); ++p) {
         std::span<const SurfaceHit> hits;
+        const float* tau = nullptr;  // τ of the panes on the way to each hit, null without panes
         if (m_store_point_hits) {
           hits = {m_hits.data() + m_offsets[p], m_offsets[p + 1] - m_offsets[p]};
+          if (!m_hit_tau.empty()) tau = m_hit_tau.data() + m_offsets[p];
         } else {
           retraced.clear();
+          retraced_tau.clear();
           gather_hits(impl, m_point_origin[p], m_point_normal[p], m_rays, point_seed(m_seed, kStreamSunGather, p), dirs,
-                      rtc_hits, [&](std::uint32_t tri, float u, float v) { retraced.push_back(SurfaceHit{tri, u, v}); });
+                      rtc_hits, [&](std::uint32_t tri, float u, float v, float t) {
+                        retraced.push_back(SurfaceHit{tri, u, v});
+                        retraced_tau.push_back(t);
+                      });
           hits = retraced;
+          if (impl.glass) tau = retraced_tau.data();
         }
         direct_at_hits(impl, hits, s, E_vn_lx, eps, b1, b2, cos_r, settings.disc_samples, may_be_lit, lit_hits, traced);
         double sum = 0.0;
         for (std::size_t k = 0; k < hits.size(); ++k) {
           const SurfaceHit& h = hits[k];
           const double e = (m_bounces >= 2 ? interpolate(impl, e_ind, h.triangle, h.u, h.v) : 0.0) + lit_hits.direct[k];
-          sum += g.triangle_reflectance[h.triangle] * e;
+          sum += g.triangle_reflectance[h.triangle] * (tau ? static_cast<double>(tau[k]) : 1.0) * e;
         }
         out[p] = sum * inv_n;
       }

@@ -136,20 +136,24 @@ using GatherList = std::vector<GatherEntry>;
 
 // Per-patch visibility counts of one point (ratio estimator), reset through the touched list.
 struct PatchCounts {
-  std::vector<std::uint32_t> rays, visible;
+  std::vector<std::uint32_t> rays;
+  std::vector<double> visible;  // Σ V over the patch's rays (V = 1 open, 0 blocked, τ through panes)
   std::vector<std::uint32_t> touched;
   void resize(std::size_t k) {
     rays.assign(k, 0);
-    visible.assign(k, 0);
+    visible.assign(k, 0.0);
   }
-  void add(std::int32_t p, bool vis) {
+  void add(std::int32_t p, double vis) {
     if (p < 0) return;
     const auto q = static_cast<std::size_t>(p);
     if (rays[q]++ == 0) touched.push_back(static_cast<std::uint32_t>(p));
-    visible[q] += vis ? 1u : 0u;
+    visible[q] += vis;
   }
   void clear() {
-    for (std::uint32_t p : touched) rays[p] = visible[p] = 0;
+    for (std::uint32_t p : touched) {
+      rays[p] = 0;
+      visible[p] = 0.0;
+    }
     touched.clear();
   }
 };
@@ -160,6 +164,7 @@ struct Scratch {
   std::vector<Vec3> origins;           // per-ray origins of a vertex gather (its support)
   std::vector<std::uint32_t> ray_dir;  // direction index of each traced ray
   std::vector<std::uint8_t> occluded;
+  std::vector<double> tau;              // per direction: τ of the panes an unblocked ray crosses (glazed scenes)
   std::vector<double> acc, gather;
   DirectionTable own;                   // per-point table
   std::unordered_map<SetKey, DirectionTable, SetKeyHash> shared;
@@ -177,8 +182,10 @@ struct Scratch {
     double cos;             // max(n·dir, 0)
     std::uint32_t patch;
     std::uint8_t depth;
-    std::uint8_t visible;
+    std::uint8_t visible;   // not blocked by an opaque surface
     std::int32_t child;     // first of its 4 children, −1 for a leaf
+    std::uint8_t panes = 0; // panes crossed (glazed scenes): cells that differ in it are refined like an edge
+    double tau = 1.0;       // their τ product; the cell's visibility V = visible · tau
     bool leaf() const { return child < 0; }
   };
   struct Detector {
@@ -362,21 +369,34 @@ class Tracer {
     }
     if (!sc.rays.empty())
       rtcOccluded1M(m_impl.scene, &ctx, sc.rays.data(), static_cast<unsigned>(sc.rays.size()), sizeof(RTCRay));
-    for (std::size_t j = 0; j < sc.rays.size(); ++j)
-      if (sc.rays[j].tfar < 0.0f) sc.cells[sc.traced_cells[j]].visible = 0;
+    for (std::size_t j = 0; j < sc.rays.size(); ++j) {
+      auto& c = sc.cells[sc.traced_cells[j]];
+      if (sc.rays[j].tfar < 0.0f) {
+        c.visible = 0;
+      } else if (m_impl.glass) {
+        int panes = 0;
+        c.tau = m_impl.pane_transmittance(sc.rays[j], &panes);
+        c.panes = static_cast<std::uint8_t>(std::min(panes, 255));
+      }
+    }
     sc.patch_rays += sc.rays.size();
   }
 
   // Do the facing cells [first, first + 4) — and their parent's sample, when given — disagree on visibility?
   // (The parent's centre is no child's centre: a sliver it saw may fall between the children's.)
+  // (With panes, cells seen through a different number of panes disagree too.)
+  static int category(const Scratch::Cell& c) { return c.visible ? 1 + c.panes : 0; }
   static bool mixed(const Scratch& sc, std::size_t first, const Scratch::Cell* parent = nullptr) {
-    bool vis = false, blk = false;
-    if (parent && parent->cos > 0.0) (parent->visible ? vis : blk) = true;
-    for (std::size_t i = first; i < first + 4; ++i) {
-      if (sc.cells[i].cos <= 0.0) continue;
-      (sc.cells[i].visible ? vis : blk) = true;
-    }
-    return vis && blk;
+    int seen = -1;
+    auto differs = [&](const Scratch::Cell& c) {
+      if (c.cos <= 0.0) return false;
+      const int k = category(c);
+      if (seen < 0) seen = k;
+      return k != seen;
+    };
+    bool any = parent && differs(*parent);
+    for (std::size_t i = first; i < first + 4; ++i) any = differs(sc.cells[i]) || any;
+    return any;
   }
 
   // The leaf below cell i containing (z, a), a unwrapped into the cell's azimuth range.
@@ -427,7 +447,7 @@ class Tracer {
       sc.patch_first[k] = static_cast<std::int32_t>(sc.cells.size());
       Vec3 d = m_base_dir[k];
       d.z *= zsign;
-      sc.cells.push_back({q.z0, q.z1, q.a0, q.a1, d, std::max(0.0, glm::dot(n, d)), static_cast<std::uint32_t>(k), 0, 1, -1});
+      sc.cells.push_back({q.z0, q.z1, q.a0, q.a1, d, std::max(0.0, glm::dot(n, d)), static_cast<std::uint32_t>(k), 0, 1, -1, 0, 1.0});
     }
     trace_cells(sc, o, inside, 0, ctx);
     const int max_depth = m_s.sky_patch_depth;
@@ -444,7 +464,7 @@ class Tracer {
       if (i < 0 || j < 0 || i == j) return false;
       const auto& a = sc.cells[static_cast<std::size_t>(i)];
       const auto& b = sc.cells[static_cast<std::size_t>(j)];
-      return a.cos > 0.0 && b.cos > 0.0 && a.visible != b.visible;
+      return a.cos > 0.0 && b.cos > 0.0 && category(a) != category(b);
     };
     // Edge neighbours of a leaf, by points just across the midpoints of its four edges (a finer neighbour
     // along an edge finds this leaf through its own probe).
@@ -509,7 +529,7 @@ class Tracer {
           Vec3 d = cell_centre(c[0], c[1], c[2], c[3]);
           d.z *= zsign;
           sc.cells.push_back({c[0], c[1], c[2], c[3], d, std::max(0.0, glm::dot(n, d)), parent.patch,
-                              static_cast<std::uint8_t>(parent.depth + 1), 1, -1});
+                              static_cast<std::uint8_t>(parent.depth + 1), 1, -1, 0, 1.0});
         }
       }
       sc.refined_cells += sc.next_frontier.size();
@@ -530,7 +550,7 @@ class Tracer {
       if (!c.leaf()) continue;
       const double w = (c.z1 - c.z0) * (c.a1 - c.a0) * c.cos;
       sc.patch_den[c.patch] += w;
-      if (c.visible) sc.patch_num[c.patch] += w;
+      if (c.visible) sc.patch_num[c.patch] += w * c.tau;
     }
     // Per patch c_p; patches with U_p > 0 but no facing cell centre (a sliver beside n's horizon): one ray
     // through the patch's most normal-facing point.
@@ -565,7 +585,10 @@ class Tracer {
         rtcOccluded1M(m_impl.scene, &ctx, sc.rays.data(), static_cast<unsigned>(sc.rays.size()), sizeof(RTCRay));
       sc.extra_rays += sc.rays.size();
       for (std::size_t j = 0; j < sc.rays.size(); ++j)
-        if (sc.rays[j].tfar >= 0.0f) sc.fine_row.emplace_back(which[j], U[which[j]]);
+        if (sc.rays[j].tfar >= 0.0f) {
+          const double tau = m_impl.glass ? m_impl.pane_transmittance(sc.rays[j]) : 1.0;
+          if (tau > 0.0) sc.fine_row.emplace_back(which[j], U[which[j]] * tau);
+        }
       std::sort(sc.fine_row.begin(), sc.fine_row.end());
     }
     if (lower) {
@@ -592,8 +615,11 @@ class Tracer {
     sc.y.resize(nc);
     for (std::size_t ci = 0; ci < sc.cells.size(); ++ci) {
       const auto& c = sc.cells[ci];
-      if (!c.leaf() || c.cos <= 0.0 || (c.visible != 0) == subtract || !(sc.patch_den[c.patch] > 0.0)) continue;
-      const double w = sign * (c.z1 - c.z0) * (c.a1 - c.a0) * c.cos * U[c.patch] / sc.patch_den[c.patch];
+      if (!c.leaf() || c.cos <= 0.0 || !(sc.patch_den[c.patch] > 0.0)) continue;
+      const double V = c.visible ? c.tau : 0.0;
+      const double m = subtract ? 1.0 - V : V;  // the blocked or the visible share of the leaf
+      if (!(m > 0.0)) continue;
+      const double w = sign * m * (c.z1 - c.z0) * (c.a1 - c.a0) * c.cos * U[c.patch] / sc.patch_den[c.patch];
       const double* y;
       if (c.depth == 0) {
         y = m_base_y.data() + static_cast<std::size_t>(c.patch) * nc;
@@ -696,8 +722,8 @@ class Tracer {
       const RTCHit& h = sc.hits[j].hit;
       if (h.geomID == RTC_INVALID_GEOMETRY_ID) continue;
       const std::size_t k = sc.ray_dir[j];
-      const std::size_t tri = h.primID;
-      const double rho = g.triangle_reflectance[tri];
+      const std::size_t tri = m_impl.triangle_of(h.primID);
+      const double rho = g.triangle_reflectance[tri] * (m_impl.glass ? sc.tau[k] : 1.0);  // × τ of panes on the way
       if (rho <= 0.0 || glm::dot(t.dirs[k], m_impl.face_normal[tri]) >= 0.0) continue;  // black / back face
       const double u = static_cast<double>(h.u), v = static_cast<double>(h.v), w = 1.0 - u - v;
       const auto& vi = g.triangles[tri];
@@ -791,6 +817,11 @@ class Tracer {
       sc.occlusion_rays += M;
       for (std::size_t j = 0; j < M; ++j)
         if (sc.rays[j].tfar < 0.0f) sc.occluded[sc.ray_dir[j]] = 1;
+      if (m_impl.glass) {
+        sc.tau.assign(N, 1.0);
+        for (std::size_t j = 0; j < M; ++j)
+          if (!sc.occluded[sc.ray_dir[j]]) sc.tau[sc.ray_dir[j]] = m_impl.pane_transmittance(sc.rays[j]);
+      }
     } else {
       sc.hits.resize(M);
       for (std::size_t j = 0; j < M; ++j) {
@@ -802,6 +833,10 @@ class Tracer {
       sc.closest_rays += M;
       for (std::size_t j = 0; j < M; ++j)
         if (sc.hits[j].hit.geomID != RTC_INVALID_GEOMETRY_ID) sc.occluded[sc.ray_dir[j]] = 1;
+      if (m_impl.glass) {  // τ along every ray up to its hit (or to infinity)
+        sc.tau.assign(N, 1.0);
+        for (std::size_t j = 0; j < M; ++j) sc.tau[sc.ray_dir[j]] = m_impl.pane_transmittance(sc.hits[j].ray);
+      }
       merge_hits(sc, t, M, invN);
       if (gout) accumulate(sc.gather_list, *spec.gather_source, gout);
       if (spec.store_gathers) (*spec.store_gathers)[p] = sc.gather_list;
@@ -810,23 +845,31 @@ class Tracer {
 
     // SH and ground, direct: control variate (subtract the blocked rays from the exact unshadowed transfer)
     // when fewer than half of that part's rays are blocked, else the visible rays.
-    std::size_t blocked_sky = 0, rays_sky = 0, blocked_ground = 0;
+    // V_k: 0 blocked, 1 open, τ through panes; the blocked share of a ray is 1 − V_k.
+    const bool glass = m_impl.glass != nullptr;
+    auto vis = [&](std::size_t k) { return sc.occluded[k] ? 0.0 : glass ? sc.tau[k] : 1.0; };
+    std::size_t rays_sky = 0;
+    double blocked_sky = 0.0, blocked_ground = 0.0;
     for (std::size_t k = 0; k < N; ++k) {
       rays_sky += t.above[k];
-      blocked_sky += t.above[k] & sc.occluded[k];
-      blocked_ground += (1 - t.above[k]) & sc.occluded[k];
+      (t.above[k] ? blocked_sky : blocked_ground) += 1.0 - vis(k);
     }
-    const bool subtract_sky = 2 * blocked_sky < rays_sky;
-    const bool subtract_ground = 2 * blocked_ground < N - rays_sky;
+    const bool subtract_sky = 2.0 * blocked_sky < static_cast<double>(rays_sky);
+    const bool subtract_ground = 2.0 * blocked_ground < static_cast<double>(N - rays_sky);
     sc.acc.assign(nc + 1, 0.0);
     for (std::size_t k = 0; k < N; ++k) {
-      const bool blocked = sc.occluded[k] != 0;
+      const double v = vis(k);
+      const double m = (t.above[k] ? subtract_sky : subtract_ground) ? 1.0 - v : v;
+      if (!(m > 0.0)) continue;
       if (t.above[k]) {
-        if (blocked != subtract_sky) continue;
         const double* y = t.basis.data() + k * nc;
-        for (std::size_t i = 0; i < nc; ++i) sc.acc[i] += y[i];
-      } else if (blocked == subtract_ground) {
-        sc.acc[nc] += 1.0;
+        if (m == 1.0) {
+          for (std::size_t i = 0; i < nc; ++i) sc.acc[i] += y[i];
+        } else {
+          for (std::size_t i = 0; i < nc; ++i) sc.acc[i] += m * y[i];
+        }
+      } else {
+        sc.acc[nc] += m;
       }
     }
     std::vector<double>* un = nullptr;
@@ -854,14 +897,14 @@ class Tracer {
     }
     // Sky patches, per patch the ratio estimator c_p = U_p · visible_p / rays_p.
     const double visible_fraction =
-        rays_sky > 0 ? static_cast<double>(rays_sky - blocked_sky) / static_cast<double>(rays_sky) : 1.0;
+        rays_sky > 0 ? (static_cast<double>(rays_sky) - blocked_sky) / static_cast<double>(rays_sky) : 1.0;
     if (row && K) {
       const auto& u = patch_unshadowed(sc.coarse_cache, *m_coarse, n);
       sc.coarse_counts.resize(K);
-      for (std::size_t k = 0; k < N; ++k) sc.coarse_counts.add(t.coarse[k], sc.occluded[k] == 0);
+      for (std::size_t k = 0; k < N; ++k) sc.coarse_counts.add(t.coarse[k], vis(k));
       for (std::size_t q = 0; q < K; ++q) {
         const std::uint32_t r = sc.coarse_counts.rays[q];
-        row[nc + q] = r > 0 ? u[q] * static_cast<double>(sc.coarse_counts.visible[q]) / r : u[q] * visible_fraction;
+        row[nc + q] = r > 0 ? u[q] * sc.coarse_counts.visible[q] / r : u[q] * visible_fraction;
       }
       sc.coarse_counts.clear();
     }
@@ -956,8 +999,9 @@ VertexSupport vertex_support(const SceneGeometry& g) {
   VertexSupport vs;
   const std::size_t nv = g.positions.size();
   vs.offsets.assign(nv + 1, 0);
-  for (const auto& t : g.triangles)
-    for (auto v : t) ++vs.offsets[v + 1];
+  for (std::size_t t = 0; t < g.triangles.size(); ++t)
+    if (!g.is_glazing(t))  // a pane has no vertex state: its vertices' supports are their opaque triangles
+      for (auto v : g.triangles[t]) ++vs.offsets[v + 1];
   for (std::size_t v = 0; v < nv; ++v) vs.offsets[v + 1] += vs.offsets[v];
   vs.triangle.resize(vs.offsets[nv]);
   vs.corner.resize(vs.offsets[nv]);
@@ -965,6 +1009,7 @@ VertexSupport vertex_support(const SceneGeometry& g) {
   std::vector<std::uint32_t> fill(vs.offsets.begin(), vs.offsets.end() - 1);
   std::vector<double> area(g.triangles.size());
   for (std::size_t t = 0; t < g.triangles.size(); ++t) {
+    if (g.is_glazing(t)) continue;
     const auto& tri = g.triangles[t];
     area[t] = 0.5 * glm::length(glm::cross(g.positions[tri[1]] - g.positions[tri[0]], g.positions[tri[2]] - g.positions[tri[0]]));
     for (std::uint8_t c = 0; c < 3; ++c) {
@@ -1010,7 +1055,9 @@ void vertex_ray_origins(const RayScene& scene, std::vector<Vec3>& origin, std::v
   const auto& g = scene.geometry();
   const std::size_t nv = g.positions.size();
   std::vector<Vec3> centroid_sum(nv, Vec3(0.0));
-  for (const auto& t : g.triangles) {
+  for (std::size_t ti = 0; ti < g.triangles.size(); ++ti) {
+    if (g.is_glazing(ti)) continue;
+    const auto& t = g.triangles[ti];
     const Vec3 c = (g.positions[t[0]] + g.positions[t[1]] + g.positions[t[2]]) / 3.0;
     for (auto v : t) centroid_sum[v] += c - g.positions[v];
   }

@@ -1,8 +1,9 @@
 #pragma once
-// CIE 171:2006 "Test cases to assess the accuracy of lighting computer programs", the daylight cases with
-// unglazed openings: 5.9 (roof opening), 5.11 (facade opening), 5.13 (facade opening under an overhang),
-// 5.14 (facade opening facing an obstruction) — scenes, points, skies, published values, and an
-// independent reference quadrature (references/cie171.md has the set-up and its sources).
+// CIE 171:2006 "Test cases to assess the accuracy of lighting computer programs", the daylight cases:
+// 5.9 (roof opening), 5.11 (facade opening), 5.13 (facade opening under an overhang), 5.14 (facade opening
+// facing an obstruction), and the glazed 5.10 (roof opening) and 5.12 (facade opening) — scenes, points,
+// skies, published values, and an independent reference quadrature (references/cie171.md has the set-up
+// and its sources).
 //
 // Set-up [CIE171, §5.9–5.14, as summarised in the project's issue]: a 4 m (x) × 4 m (y) × 3 m (z) room,
 // every interior surface black (ρ = 0), zero-thickness walls; the south wall is y = 0 (outside y < 0),
@@ -14,7 +15,11 @@
 // floor (normal +z) at y = 3.75 … 0.25, and for the facade cases G′–N′ on the ceiling (normal −z).
 // 5.9: opening centred in the ceiling, 1 × 1 m or 4 × 4 m. 5.11: opening in the south wall, 2 × 1 m
 // (x 1–3, sill 1 m) or 4 × 3 m (the whole wall). 5.13: the 2 × 1 m window under an endless overhang at
-// z = 3 m, 0.5, 1 or 2 m deep. 5.14: the 2 × 1 m window facing an endless wall 6 m away, 3 m high. The
+// z = 3 m, 0.5, 1 or 2 m deep. 5.14: the 2 × 1 m window facing an endless wall 6 m away, 3 m high.
+// 5.10 and 5.12: the openings of 5.9 and 5.11 glazed with a clear pane whose transmittance is the
+// Tregenza–Sharples polynomial of CIE 171 §5.10, τ(c) = −0.028378 + 3.156075c − 3.058376c² − 1.428919c³ +
+// 4.014235c⁴ − 1.775827c⁵ at c = cos(incidence) (τ(0°) = 0.8788; the quadrature multiplies its integrand by
+// it, with its own copy of the polynomial; the scene's pane is dl::GlazingModel::TregenzaSharples). The
 // overhang and the wall are black (CIE's printed 5.13/5.14 values assume an obstruction brightness the report
 // does not state: those cases are compared with the quadrature only). "Endless" is ±40 m in the scene
 // (beyond the reach of any ray through the openings from the points) and truly endless in the quadrature.
@@ -38,13 +43,15 @@ namespace apps::cie171 {
 enum class Test { RoofOpening, FacadeOpening, Overhang, Obstruction };
 
 struct Case {
-  std::string id;            ///< "5.9 1x1", "5.9 4x4", "5.11 2x1", "5.11 4x3", "5.13 0.5m", "5.13 1m", "5.13 2m", "5.14"
+  std::string id;            ///< "5.9 1x1", "5.9 4x4", "5.11 2x1", "5.11 4x3", "5.13 0.5m", "5.13 1m", "5.13 2m",
+                             ///< "5.14", "5.10 1x1", "5.10 4x4", "5.12 2x1", "5.12 4x3"
   Test test;
   double x0, x1, lo, hi;     ///< opening: x range, and y range (roof, z = 3) or z range (facade, y = 0) [m]
   double overhang_depth_m = 0.0;  ///< 5.13
+  bool glazed = false;       ///< 5.10, 5.12: a Tregenza–Sharples pane in the opening
 };
 
-/// The eight cases, in the order above.
+/// The twelve cases, in the order above (the unglazed eight first).
 std::vector<Case> cases();
 
 struct Point {
@@ -53,10 +60,10 @@ struct Point {
   dl::Vec3 normal;
 };
 
-/// A–F, G–N, and for the facade cases (5.11, 5.13, 5.14) G′–N′.
+/// A–F, G–N, and for the facade cases (5.11, 5.12, 5.13, 5.14) G′–N′.
 std::vector<Point> points(const Case& c);
 
-/// The black room with its opening, and the overhang or obstruction (ρ = 0 everywhere).
+/// The black room with its opening (glazed for 5.10/5.12), and the overhang or obstruction (ρ = 0 everywhere).
 dl::SceneGeometry scene(const Case& c);
 
 /// The sky of the suite: `sky_type` 1…15 = CIE general sky, 0 = the traditional CIE overcast sky; sun at

@@ -64,6 +64,8 @@ struct Mesh {
   std::vector<Material> materials;
   std::vector<int> triangle_object;    ///< index into objects (OBJ `o`/`g` name, glTF node/mesh name)
   std::vector<std::string> objects;
+  /// The angular transmittance of the glass materials (SceneLoadOptions::glass_model).
+  dl::GlazingModel glass_model = dl::GlazingModel::Fresnel;
 
   /// ρ of every triangle (materials[triangle_material[t]].reflectance; 0 without a material).
   std::vector<double> triangle_reflectances() const;
@@ -77,8 +79,10 @@ struct Mesh {
   std::vector<std::size_t> material_use() const;
   /// Bounding box of the positions [m, world frame].
   Bounds bounds() const;
-  /// The ray-tracing view of this mesh (positions, normals, triangles, per-triangle ρ) for daylight::transfer.
-  dl::SceneGeometry geometry() const { return {positions, normals, triangles, triangle_reflectances()}; }
+  /// The ray-tracing view of this mesh for daylight::transfer: positions, normals, triangles, per-triangle
+  /// ρ, and one pane (dl::Glazing: glass_model, τ_n = transmittance, n = ior) per glass material used.
+  /// Translucent materials are opaque here (diffuse transmission is not simulated; load_scene warns).
+  dl::SceneGeometry geometry() const;
 };
 
 /// Length of one unit of a scene file in metres: "m" 1, "cm" 0.01, "mm" 0.001, "in" 0.0254, "ft" 0.3048
@@ -98,6 +102,8 @@ struct SceneLoadOptions {
   std::map<std::string, double> reflectance_overrides;
   /// Reflectance of triangles without a material.
   double default_reflectance = kDefaultReflectance;
+  /// Angular transmittance model of every glass material (--glass-model).
+  dl::GlazingModel glass_model = dl::GlazingModel::Fresnel;
 };
 
 struct SceneLoadReport {

@@ -42,6 +42,7 @@
 #include <vector>
 
 #include "daylight/conventions.hpp"
+#include "daylight/glazing.hpp"
 #include "daylight/sky_basis.hpp"
 #include "daylight/transfer_data.hpp"
 
@@ -49,15 +50,27 @@ namespace dl {
 
 /// Triangles in the ENU world frame [m] with one unit normal per vertex and a Lambertian reflectance per
 /// triangle (ρ ∈ [0, 1]). Front faces are counter-clockwise seen from the side their normal points to.
+///
+/// Glazing: triangle t is a thin pane of glazings[triangle_glazing[t]] when triangle_glazing is not empty
+/// and that index is ≥ 0. A pane does not block rays: every ray that crosses it (sky, ground, sun, the
+/// interreflection gathers, the reference tracer) carries τ(θ) of its angle of incidence on the pane (either
+/// side), several panes multiplying; it reflects nothing (its ρ is ignored; the pane's ~8 % Fresnel
+/// reflection is not carried, references/glazing.md) and gets no vertex state. A scene without panes does
+/// no transmission work.
 struct SceneGeometry {
   std::vector<Vec3> positions;
   std::vector<Vec3> normals;
   std::vector<std::array<std::uint32_t, 3>> triangles;
   std::vector<double> triangle_reflectance;
+  std::vector<Glazing> glazings;
+  std::vector<std::int32_t> triangle_glazing;  ///< empty, or one per triangle: index into glazings, −1 opaque
+
+  bool is_glazing(std::size_t t) const { return !triangle_glazing.empty() && triangle_glazing[t] >= 0; }
 };
 
 /// Subdivides every triangle whose longest edge exceeds max_edge_m into m² similar triangles
-/// (m = ⌈longest edge / max_edge⌉), normals interpolated, reflectance kept. max_edge_m > 0.
+/// (m = ⌈longest edge / max_edge⌉), normals interpolated, reflectance and glazing kept. Panes are not
+/// subdivided (they carry no vertex state). max_edge_m > 0.
 SceneGeometry refine_geometry(const SceneGeometry& geometry, double max_edge_m);
 
 /// A point where transfer, illuminance or sun visibility is wanted (a sensor): position [m], unit normal.
@@ -91,7 +104,8 @@ class RayScene {
   Vec3 bounds_min() const;
   Vec3 bounds_max() const;
   double ray_epsilon_m() const;       ///< the origin offset ε [m]
-  bool any_reflectance() const;       ///< some triangle has ρ > 0
+  bool any_reflectance() const;       ///< some opaque triangle has ρ > 0
+  bool any_glazing() const;           ///< some triangle is a pane
 
   /// Raw Embree occlusion of a batch of rays (float origins/directions, tnear 0, tfar ∞), one
   /// rtcOccluded1M call per chunk of `chunk` rays; out[k] = 1 when ray k is blocked. For benchmarks.
@@ -263,7 +277,8 @@ void sun_visibility(const RayScene& scene, std::span<const SamplePoint> points, 
 /// (Cosine-weighted estimator of E = ∫ L cos dω with the hit's radiance L = ρ E/π.) Cost per frame:
 /// stored point hits + stored vertex hits shadow rays (exact_vertex_hits) or + vertices, and (k − 2) ×
 /// stored vertex hits multiply-adds.
-/// Memory: 12 bytes per stored hit (triangle and barycentrics); the points' hits only up to 256 MB
+/// Memory: 12 bytes per stored hit (triangle and barycentrics; 16 in a glazed scene, with τ of the panes on
+/// the way); the points' hits only up to 256 MB
 /// (kPointHitMemoryLimitBytes; beyond, each frame traces them again). bounces = 0 gives 0.
 class SunBounceGather {
  public:
@@ -298,6 +313,7 @@ class SunBounceGather {
   std::vector<Vec3> m_vertex_origin, m_vertex_normal;
   std::vector<std::size_t> m_vertex_offsets;
   std::vector<SurfaceHit> m_vertex_hits;
+  std::vector<float> m_hit_tau, m_vertex_hit_tau;  // τ of the panes on the way to each hit (glazed scenes only)
   std::vector<Vec3> m_cull_normal;  // per scene vertex, area-weighted (culling test)
   std::vector<Vec3> m_cull_origin;  // per scene vertex, a step into its triangles (culling test)
   double m_cull_eps = 0.0;
@@ -332,7 +348,7 @@ struct ReferenceResult {
 };
 
 /// Monte Carlo path tracing of illuminance at points: cosine-sampled paths, Lambertian reflection
-/// (throughput × ρ per bounce), next-event estimation of the sun at every path vertex (one ray over the
+/// (throughput × ρ per bounce, × τ(θ) of every pane a path segment or a sun ray crosses), next-event estimation of the sun at every path vertex (one ray over the
 /// disc), the sky function where a path escapes above the horizon and L_g below it.
 ReferenceResult reference_illuminance(const RayScene& scene, std::span<const SamplePoint> points,
                                       const ReferenceSky& sky, const ReferenceSettings& settings,
