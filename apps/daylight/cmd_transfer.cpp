@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <sstream>
 
@@ -58,10 +59,6 @@ std::string settings_text(const Options& o, bool patches) {
   s << o.simulation.transfer_text(patches) << " vertices=" << o.vertices << " direction=shared16 up=" << o.frame.up_name()
     << " north_deg=" << o.frame.north_deg;
   return s.str();
-}
-
-bool geometry_reflects(const dl::SceneGeometry& g) {
-  return std::any_of(g.triangle_reflectance.begin(), g.triangle_reflectance.end(), [](double r) { return r > 0.0; });
 }
 
 void note(const Options& o, const std::string& text) {
@@ -223,12 +220,19 @@ int run(Options o) {
     }
   }
   std::unique_ptr<dl::RayScene> scene;  // the refined scene (sun visibility and its interreflection)
+  dl::SensorTransferSettings ts = settings.transfer_settings(patches);
+  ts.point_index_offset = begin;
+  ts.vertex_output = o.vertices;
+  // Every shard refines the bounce mesh around all the sensors (the same mesh: bit-identical merges).
+  ts.focus_lo = dl::Vec3(std::numeric_limits<double>::infinity());
+  ts.focus_hi = -ts.focus_lo;
+  for (const apps::Sensor& s : sensors) {
+    ts.focus_lo = glm::min(ts.focus_lo, s.position);
+    ts.focus_hi = glm::max(ts.focus_hi, s.position);
+  }
   if (!have) {
     // The study's two-pass transfer: the direct light (SH rays, or the sky-patch quadrature), then the
     // interreflection on the refined mesh (dl::compute_sensor_transfer).
-    dl::SensorTransferSettings ts = settings.transfer_settings(patches);
-    ts.point_index_offset = begin;
-    ts.vertex_output = o.vertices;
     auto t = dl::compute_sensor_transfer(geometry, points, ts, [&](double f) { return bar.update(f); });
     bar.finish();
     const std::string summary = t.summary();
@@ -264,8 +268,7 @@ int run(Options o) {
   const dl::SkyCoefficients coefficients = basis.project(*sky);
   if (coefficients.basis == dl::SkyBasis::Patches && !transfer.has_patches())
     throw dl::InvalidArgument("the transfer has no sky-patch coefficients but the sky needs them (recompute without --sky-basis sh)");
-  const bool reflect = settings.bounces > 0 && geometry_reflects(geometry);
-  if (!scene) scene = std::make_unique<dl::RayScene>(reflect || o.vertices ? dl::refine_geometry(geometry, settings.max_edge_m) : geometry);
+  if (!scene) scene = std::make_unique<dl::RayScene>(dl::sensor_transfer_geometry(geometry, points, ts));
   const std::size_t n = points.size();
   std::vector<double> sun_direct(n, 0.0), sun_ir(n, 0.0);
   if (sky->has_sun()) {
@@ -277,7 +280,7 @@ int run(Options o) {
     dl::sun_visibility(*scene, points, s, sky->sun_angular_radius_rad(), ss, vis);
     for (std::size_t i = 0; i < n; ++i)
       sun_direct[i] = dl::direct_sun_illuminance_lx(vis[i], sky->sun_normal_illuminance_lx(), glm::dot(points[i].normal, s));
-    if (reflect) {
+    if (settings.bounces > 0 && scene->any_reflectance()) {
       const dl::SunBounceGather gather(*scene, points, settings.sun_bounce_rays, settings.seed + 7, settings.threads,
                                        settings.bounces, settings.bounce_rays);
       gather.evaluate(s, sky->sun_normal_illuminance_lx(), sky->sun_angular_radius_rad(), ss, sun_ir);

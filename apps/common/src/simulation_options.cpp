@@ -10,9 +10,16 @@ void SimulationOptions::add_to(CLI::App& app) {
   StudySettings& s = settings;
   app.add_option("--bands", s.bands, "SH bands of sky and transfer [1, 16]")->capture_default_str();
   app.add_option("--rays", s.rays, "Rays per sensor for the direct sky and ground light in SH [16, 1048576]")->capture_default_str();
-  app.add_option("--bounce-rays", s.bounce_rays, "Rays per bounce-mesh vertex and sensor gather [16, 1048576]")->capture_default_str();
+  app.add_option("--bounce-rays", s.bounce_rays, "Rays per bounce-mesh vertex [16, 1048576]")->capture_default_str();
+  app.add_option("--gather-rays", s.sensor_bounce_rays,
+                 "Rays of each sensor's gather of the interreflected light from the bounce mesh; 0 = --bounce-rays [0 or 16, 1048576]")
+      ->capture_default_str();
   app.add_option("--bounces", s.bounces, "Interreflection bounces [0, 16]")->capture_default_str();
   app.add_option("--max-edge", s.max_edge_m, "Bounce mesh refinement: longest triangle edge, m [0.001, 100]")->capture_default_str();
+  app.add_option("--max-edge-angle", max_edge_angle_deg,
+                 "Bounce mesh away from the sensors: edges up to this angle (seen from the sensors' bounding box) times "
+                 "the distance, degrees; 0 = --max-edge everywhere [0, 45]")
+      ->capture_default_str();
   app.add_option("--sun-disc-samples", s.sun_disc_samples, "Visibility rays over the sun's disc [1, 256]")->capture_default_str();
   app.add_option("--sun-bounce-rays", s.sun_bounce_rays, "Gather rays per sensor for the sun's interreflection [16, 65536]")
       ->capture_default_str();
@@ -39,6 +46,7 @@ void SimulationOptions::add_to(CLI::App& app) {
 StudySettings SimulationOptions::resolve() const {
   StudySettings s = settings;
   s.sky_basis = dl::parse_sky_basis_mode(sky_basis);
+  s.max_edge_angle_rad = dl::deg_to_rad(max_edge_angle_deg);
   s.validate();
   s.basis_settings().validate();
   return s;
@@ -49,7 +57,9 @@ std::string SimulationOptions::transfer_text(bool patches) const {
   std::ostringstream t;
   t.precision(17);
   t << "bands=" << s.bands << " rays=" << (patches ? s.sky_patch_rays : s.rays) << " bounce_rays=" << s.bounce_rays
+    << (s.sensor_bounce_rays > 0 ? " gather_rays=" + std::to_string(s.sensor_bounce_rays) : std::string())
     << " bounces=" << s.bounces << " max_edge_m=" << s.max_edge_m << " seed=" << s.seed;
+  if (max_edge_angle_deg > 0.0) t << " max_edge_angle_deg=" << max_edge_angle_deg;  // (absent: keys as before)
   if (patches)
     t << " sky_patches=MF" << s.sky_patches << "/depth" << s.sky_patch_depth << " bounce_sky_patches=MF" << s.bounce_sky_patches;
   else
@@ -59,8 +69,9 @@ std::string SimulationOptions::transfer_text(bool patches) const {
 
 nlohmann::ordered_json SimulationOptions::summary_json() const {
   const StudySettings& s = settings;
-  return {{"bands", s.bands}, {"rays", s.rays}, {"bounce_rays", s.bounce_rays}, {"bounces", s.bounces},
-          {"max_edge_m", s.max_edge_m}, {"sun_disc_samples", s.sun_disc_samples}, {"sun_bounce_rays", s.sun_bounce_rays},
+  return {{"bands", s.bands}, {"rays", s.rays}, {"bounce_rays", s.bounce_rays}, {"gather_rays", s.sensor_bounce_rays},
+          {"bounces", s.bounces},
+          {"max_edge_m", s.max_edge_m}, {"max_edge_angle_deg", max_edge_angle_deg}, {"sun_disc_samples", s.sun_disc_samples}, {"sun_bounce_rays", s.sun_bounce_rays},
           {"seed", s.seed}, {"sky_basis", sky_basis}, {"sky_patches_mf", s.sky_patches},
           {"sky_patch_depth", s.sky_patch_depth}, {"sky_patch_rays", s.sky_patch_rays},
           {"bounce_sky_patches_mf", s.bounce_sky_patches}, {"sh_error_target", s.sh_error_target}};

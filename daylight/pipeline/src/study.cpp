@@ -26,8 +26,10 @@ void StudySettings::validate() const {
   require_in_range("--bands", bands, 1, 16);
   require_in_range("--rays", rays, 16, 1 << 20);
   require_in_range("--bounce-rays", bounce_rays, 16, 1 << 20);
+  if (sensor_bounce_rays != 0) require_in_range("--gather-rays", sensor_bounce_rays, 16, 1 << 20);
   require_in_range("--bounces", bounces, 0, 16);
   require_in_range("--max-edge", max_edge_m, 1e-3, 100.0, "m");
+  require_in_range("--max-edge-angle", rad_to_deg(max_edge_angle_rad), 0.0, 45.0, "°");
   require_in_range("--sun-disc-samples", sun_disc_samples, 1, 256);
   require_in_range("--sun-bounce-rays", sun_bounce_rays, 16, 65536);
   require_in_range("--threads", threads, 0, 1024);
@@ -43,8 +45,10 @@ SensorTransferSettings StudySettings::transfer_settings(bool patches) const {
   ts.bands = bands;
   ts.direct_rays = patches ? sky_patch_rays : rays;
   ts.bounce_rays = bounce_rays;
+  ts.sensor_bounce_rays = sensor_bounce_rays;
   ts.bounces = bounces;
   ts.max_edge_m = max_edge_m;
+  ts.max_edge_angle_rad = max_edge_angle_rad;
   ts.seed = seed;
   ts.threads = threads;
   ts.sky_patches = patches ? sky_patches : 0;

@@ -184,8 +184,11 @@ void RayScene::occluded_raw(std::span<const std::array<float, 3>> origins,
   }
 }
 
-SceneGeometry refine_geometry(const SceneGeometry& g, double max_edge_m) {
-  require_in_range("refinement max edge [m]", max_edge_m, 1e-6, 1e9, "m");
+namespace {
+
+// Subdivides triangle t into m² similar triangles, m = ⌈longest edge / edge_of(t)⌉ (panes: m = 1).
+template <class EdgeOf>
+SceneGeometry refine_by(const SceneGeometry& g, const EdgeOf& edge_of) {
   SceneGeometry out;
   std::map<std::tuple<double, double, double, double, double, double>, std::uint32_t> index;
   auto vertex = [&](const Vec3& p, const Vec3& n) {
@@ -207,7 +210,8 @@ SceneGeometry refine_geometry(const SceneGeometry& g, double max_edge_m) {
     const Vec3 na = g.normals.at(tri[0]), nb = g.normals.at(tri[1]), nc = g.normals.at(tri[2]);
     const double longest = std::max({glm::length(b - a), glm::length(c - b), glm::length(a - c)});
     const bool pane = g.is_glazing(t);
-    const int m = pane ? 1 : std::max(1, static_cast<int>(std::ceil(longest / max_edge_m - 1e-9)));
+    const double edge = pane ? 0.0 : edge_of(t, a, b, c);
+    const int m = pane ? 1 : static_cast<int>(std::clamp(std::ceil(longest / edge - 1e-9), 1.0, 1e5));
     const std::size_t before = out.triangles.size();
     // Vertex (i, j) of the subdivision: a + (i/m)(b − a) + (j/m)(c − a), i + j ≤ m.
     auto at = [&](int i, int j) {
@@ -228,6 +232,28 @@ SceneGeometry refine_geometry(const SceneGeometry& g, double max_edge_m) {
     if (!g.triangle_glazing.empty()) out.triangle_glazing.insert(out.triangle_glazing.end(), out.triangles.size() - before, g.triangle_glazing[t]);
   }
   return out;
+}
+
+}  // namespace
+
+SceneGeometry refine_geometry(const SceneGeometry& g, double max_edge_m) {
+  require_in_range("refinement max edge [m]", max_edge_m, 1e-6, 1e9, "m");
+  return refine_by(g, [max_edge_m](std::size_t, const Vec3&, const Vec3&, const Vec3&) { return max_edge_m; });
+}
+
+SceneGeometry refine_geometry(const SceneGeometry& g, double max_edge_m, const Vec3& focus_lo, const Vec3& focus_hi,
+                              double max_edge_angle_rad) {
+  require_in_range("refinement max edge [m]", max_edge_m, 1e-6, 1e9, "m");
+  require_in_range("refinement max edge angle [rad]", max_edge_angle_rad, 0.0, 1.0, "rad");
+  for (int k = 0; k < 3; ++k)
+    if (!std::isfinite(focus_lo[k]) || !std::isfinite(focus_hi[k]) || focus_lo[k] > focus_hi[k])
+      throw InvalidArgument("refinement focus box must be finite with min ≤ max");
+  return refine_by(g, [&](std::size_t, const Vec3& a, const Vec3& b, const Vec3& c) {
+    // Distance between the triangle's bounding box and the focus box (0 where they overlap).
+    const Vec3 lo = glm::min(a, glm::min(b, c)), hi = glm::max(a, glm::max(b, c));
+    const Vec3 gap = glm::max(Vec3(0.0), glm::max(lo - focus_hi, focus_lo - hi));
+    return std::max(max_edge_m, max_edge_angle_rad * glm::length(gap));
+  });
 }
 
 void cosine_directions(const Vec3& unit_normal, int count, double shift_u, double shift_v, double rotation_rad,

@@ -1,5 +1,7 @@
 // compute_sensor_transfer: the two-pass sensor transfer of a daylight study.
 
+#include <limits>
+
 #include "daylight/error.hpp"
 #include "daylight/transfer/transfer.hpp"
 
@@ -11,6 +13,35 @@ std::string SensorTransfer::summary() const {
   return s;
 }
 
+namespace {
+
+bool reflects(const SceneGeometry& g) {
+  for (std::size_t t = 0; t < g.triangle_reflectance.size(); ++t)
+    if (g.triangle_reflectance[t] > 0.0 && !g.is_glazing(t)) return true;
+  return false;
+}
+
+}  // namespace
+
+SceneGeometry sensor_transfer_geometry(const SceneGeometry& geometry, std::span<const SamplePoint> sensors,
+                                       const SensorTransferSettings& s) {
+  require_in_range("refinement max edge [m]", s.max_edge_m, 1e-6, 1e9, "m");
+  require_in_range("refinement max edge angle [rad]", s.max_edge_angle_rad, 0.0, 1.0, "rad");
+  if (!((s.bounces > 0 && reflects(geometry)) || s.vertex_output)) return geometry;
+  if (!(s.max_edge_angle_rad > 0.0)) return refine_geometry(geometry, s.max_edge_m);
+  Vec3 lo = s.focus_lo, hi = s.focus_hi;
+  if (lo.x > hi.x || lo.y > hi.y || lo.z > hi.z) {
+    if (sensors.empty()) return refine_geometry(geometry, s.max_edge_m);
+    lo = Vec3(std::numeric_limits<double>::infinity());
+    hi = -lo;
+    for (const SamplePoint& p : sensors) {
+      lo = glm::min(lo, p.position);
+      hi = glm::max(hi, p.position);
+    }
+  }
+  return refine_geometry(geometry, s.max_edge_m, lo, hi, s.max_edge_angle_rad);
+}
+
 SensorTransfer compute_sensor_transfer(const SceneGeometry& geometry, std::span<const SamplePoint> sensors,
                                        const SensorTransferSettings& s, const ProgressCallback& progress) {
   require_in_range("bounce rays", s.bounce_rays, 1, 1 << 20);
@@ -19,10 +50,8 @@ SensorTransfer compute_sensor_transfer(const SceneGeometry& geometry, std::span<
   require_in_range("sky patch subdivision (Reinhart MF)", s.sky_patches, 0, SkyPatches::kMaxSubdivision);
   require_in_range("bounce sky patch subdivision (Reinhart MF)", s.bounce_sky_patches, 0, SkyPatches::kMaxSubdivision);
   SensorTransfer out;
-  bool reflects = false;
-  for (double rho : geometry.triangle_reflectance) reflects = reflects || rho > 0.0;
-  const bool bounce_pass = s.bounces > 0 && reflects;
-  out.scene = std::make_unique<RayScene>(bounce_pass || s.vertex_output ? refine_geometry(geometry, s.max_edge_m) : geometry);
+  const bool bounce_pass = s.bounces > 0 && reflects(geometry);
+  out.scene = std::make_unique<RayScene>(sensor_transfer_geometry(geometry, sensors, s));
   TransferSettings ts;
   ts.bands = s.bands;
   ts.rays = s.direct_rays;
@@ -44,6 +73,7 @@ SensorTransfer compute_sensor_transfer(const SceneGeometry& geometry, std::span<
   out.sensors = out.sky.direct;
   if (bounce_pass || s.vertex_output) {
     ts.rays = s.bounce_rays;
+    ts.sensor_rays = s.sensor_bounce_rays;
     ts.bounces = s.bounces;
     ts.seed = s.seed + 1;
     ts.vertex_output = s.vertex_output;

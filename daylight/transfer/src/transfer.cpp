@@ -84,6 +84,7 @@ struct Points {
   std::vector<Vec3> origin;  // offset ray origins
   std::vector<Vec3> normal;  // unit
   std::uint64_t stream = 0;
+  int rays = 0;              // directions per point
   std::size_t index_offset = 0;
   std::vector<std::uint32_t> order;
   std::optional<VertexSupport> support;  // mesh vertices: each ray starts in the vertex's support (φ_v)
@@ -117,20 +118,24 @@ struct NormalKeyHash {
 struct SetKey {
   NormalKey normal;
   std::int64_t set;
-  bool operator==(const SetKey& o) const { return normal == o.normal && set == o.set; }
+  int rays;  // sensors and vertices may have different counts
+  bool operator==(const SetKey& o) const { return normal == o.normal && set == o.set && rays == o.rays; }
 };
 struct SetKeyHash {
   std::size_t operator()(const SetKey& k) const {
-    return NormalKeyHash{}(k.normal) ^ static_cast<std::size_t>(splitmix64(static_cast<std::uint64_t>(k.set)));
+    return NormalKeyHash{}(k.normal) ^
+           static_cast<std::size_t>(splitmix64(static_cast<std::uint64_t>(k.set) ^ (static_cast<std::uint64_t>(k.rays) << 40)));
   }
 };
 
 // A point's interreflection gather, merged per mesh vertex: Σ_e weight_e × row(vertex_e) is the light the
 // point receives after one more bounce (weight = ρ_hit × barycentric / N, summed over the rays that hit
 // triangles around the vertex; in the order the vertices were first hit, so the sums are deterministic).
+// The weight is stored in single precision (8 bytes per entry: the stored gathers of a large scene are
+// the bounce's memory; a weight's relative rounding of 6e-8 is far below its Monte-Carlo noise).
 struct GatherEntry {
   std::uint32_t vertex;
-  double weight;
+  float weight;
 };
 using GatherList = std::vector<GatherEntry>;
 
@@ -299,7 +304,8 @@ class Tracer {
  private:
   void accumulate(const GatherList& g, const std::vector<double>& src, double* out) const {
     const std::size_t R = row_size();
-    for (const GatherEntry& e : g) axpy(R, e.weight, src.data() + static_cast<std::size_t>(e.vertex) * R, out);
+    for (const GatherEntry& e : g)
+      axpy(R, static_cast<double>(e.weight), src.data() + static_cast<std::size_t>(e.vertex) * R, out);
   }
 
   // The four quarter cells of a (z, A) rectangle, in a fixed order.
@@ -633,7 +639,7 @@ class Tracer {
 
   const DirectionTable& table_for(Scratch& sc, const Points& pts, std::size_t p) {
     const Vec3& n = pts.normal[p];
-    const int N = m_s.rays;
+    const int N = pts.rays;
     auto fill = [&](DirectionTable& t, double su, double sv, double rot) {
       const auto Ns = static_cast<std::size_t>(N);
       t.dirs.resize(Ns);
@@ -655,7 +661,7 @@ class Tracer {
     };
     const DirectionChoice ch = choose_directions(m_s, pts.stream, pts.index_offset + p, n);
     if (ch.set >= 0) {
-      const SetKey key{NormalKey{n.x, n.y, n.z}, ch.set};
+      const SetKey key{NormalKey{n.x, n.y, n.z}, ch.set, N};
       auto it = sc.shared.find(key);
       if (it != sc.shared.end()) return it->second;
       if (sc.shared.size() >= 256) sc.shared.clear();
@@ -734,7 +740,7 @@ class Tracer {
     }
     sc.gather_list.clear();
     for (std::uint32_t v : sc.merge_order) {
-      sc.gather_list.push_back({v, sc.merge_weight[v]});
+      sc.gather_list.push_back({v, static_cast<float>(sc.merge_weight[v])});
       sc.merge_weight[v] = 0.0;
     }
   }
@@ -932,10 +938,11 @@ class Tracer {
   tbb::enumerable_thread_specific<Scratch> m_scratch;
 };
 
-Points make_sensor_points(const RayScene& scene, std::span<const SamplePoint> sensors, std::size_t offset) {
+Points make_sensor_points(const RayScene& scene, std::span<const SamplePoint> sensors, const TransferSettings& s) {
   Points pts;
   pts.stream = kStreamSensors;
-  pts.index_offset = offset;
+  pts.rays = s.sensor_rays > 0 ? s.sensor_rays : s.rays;
+  pts.index_offset = s.point_index_offset;
   for (std::size_t i = 0; i < sensors.size(); ++i) {
     const double len = glm::length(sensors[i].normal);
     if (!(len > 0.0) || !std::isfinite(len) || !std::isfinite(glm::dot(sensors[i].position, sensors[i].position)))
@@ -948,9 +955,10 @@ Points make_sensor_points(const RayScene& scene, std::span<const SamplePoint> se
   return pts;
 }
 
-Points make_vertex_points(const RayScene& scene) {
+Points make_vertex_points(const RayScene& scene, const TransferSettings& s) {
   Points pts;
   pts.stream = kStreamVertices;
+  pts.rays = s.rays;
   vertex_ray_origins(scene, pts.origin, pts.normal);
   pts.support = vertex_support(scene.geometry());
   pts.order = morton_order(pts.origin);
@@ -1078,7 +1086,7 @@ void vertex_ray_origins(const RayScene& scene, std::vector<Vec3>& origin, std::v
 void transfer_direct_rays(const RayScene& scene, std::span<const SamplePoint> sensors, const TransferSettings& s,
                           std::vector<std::array<float, 3>>& origins, std::vector<std::array<float, 3>>& directions) {
   require_in_range("rays per point", s.rays, 1, 1 << 20);
-  const Points pts = make_sensor_points(scene, sensors, s.point_index_offset);
+  const Points pts = make_sensor_points(scene, sensors, s);
   const RayScene::Impl& impl = scene.impl();
   origins.clear();
   directions.clear();
@@ -1101,6 +1109,7 @@ TransferResult compute_transfer(const RayScene& scene, std::span<const SamplePoi
                                 const TransferSettings& settings, const ProgressCallback& progress) {
   require_in_range("transfer bands", settings.bands, 1, sh::kMaxBands);
   require_in_range("rays per point", settings.rays, 1, 1 << 20);
+  require_in_range("rays per sensor", settings.sensor_rays, 0, 1 << 20);
   require_in_range("bounces", settings.bounces, 0, 64);
   require_in_range("direction sets", settings.direction_sets, 1, 4096);
   require_in_range("sky patch subdivision (Reinhart MF)", settings.sky_patches, 0, SkyPatches::kMaxSubdivision);
@@ -1126,9 +1135,9 @@ TransferResult compute_transfer(const RayScene& scene, std::span<const SamplePoi
   // X_{k−1} (their own gather is the k-th bounce), the vertex output is X_k.
   const int passes_for_sensors = bounces > 0 ? bounces - 1 : 0;
   const int passes = s.vertex_output ? bounces : passes_for_sensors;
-  const Points sp = make_sensor_points(scene, sensors, s.point_index_offset);
+  const Points sp = make_sensor_points(scene, sensors, s);
   Points vp;
-  if (need_vertices) vp = make_vertex_points(scene);
+  if (need_vertices) vp = make_vertex_points(scene, s);
   const std::size_t S = sp.origin.size(), V = vp.origin.size();
   st.sensor_points = S;
   st.vertex_points = V;

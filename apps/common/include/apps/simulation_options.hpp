@@ -15,8 +15,9 @@ namespace apps {
 struct SimulationOptions {
   StudySettings settings;
   std::string sky_basis = "auto";  ///< auto | sh | patches (dl::parse_sky_basis_mode)
+  double max_edge_angle_deg = 10.0;  ///< --max-edge-angle (StudySettings::max_edge_angle_rad, in degrees)
 
-  /// --bands, --rays, --bounce-rays, --bounces, --max-edge, --sun-disc-samples, --sun-bounce-rays,
+  /// --bands, --rays, --bounce-rays, --bounces, --max-edge, --max-edge-angle, --sun-disc-samples, --sun-bounce-rays,
   /// --sky-basis, --sky-patches, --sky-patch-depth, --sky-patch-rays, --bounce-sky-patches,
   /// --sh-error-target, --threads, --seed.
   void add_to(CLI::App& app);

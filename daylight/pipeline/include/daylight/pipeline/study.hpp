@@ -32,9 +32,16 @@ namespace dl {
 struct StudySettings {
   int bands = 3;              ///< SH bands of sky and transfer, [1, 16]
   int rays = 8192;            ///< rays per sensor for the direct sky and ground light, [16, 1 048 576]
-  int bounce_rays = 256;      ///< rays per bounce-mesh vertex and per sensor gather of the bounces, [16, 1 048 576]
+  int bounce_rays = 256;      ///< rays per bounce-mesh vertex, [16, 1 048 576]
+  /// rays of each sensor's gather of the interreflected light, 0 = bounce_rays, [0, 1 048 576] (the noise of the
+  /// interreflected light at a sensor is mostly its own gather's: office floor, 256 → 1024 → 4096 rays: mean error
+  /// 3.1 → 1.4 → 1.0 %, references/transfer_accuracy.md)
+  int sensor_bounce_rays = 2048;
   int bounces = 8;            ///< interreflection bounces, [0, 16]
   double max_edge_m = 0.5;    ///< bounce mesh: triangles refined to this longest edge [m], (0, 100]
+  /// bounce mesh away from the sensors: edges up to this angle × the distance from the sensors' box
+  /// [rad], [0, 1]; 0 = uniform refinement (SensorTransferSettings::max_edge_angle_rad)
+  double max_edge_angle_rad = 0.17453292519943295;  // 10°
   int sun_disc_samples = 1;   ///< visibility rays over the sun's disc (penumbra), [1, 256]
   int sun_bounce_rays = 4096; ///< gather rays per sensor for the sun's interreflected part, [16, 65536]; low suns need
                               ///< many (sidelit room, sun 15°: 256 rays 5.0 % mean error, 4096 rays 1.2 %)

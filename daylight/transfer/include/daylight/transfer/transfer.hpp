@@ -73,6 +73,15 @@ struct SceneGeometry {
 /// subdivided (they carry no vertex state). max_edge_m > 0.
 SceneGeometry refine_geometry(const SceneGeometry& geometry, double max_edge_m);
 
+/// Refinement that follows what the sensors see: triangle t is subdivided to a longest edge of
+/// max(max_edge_m, max_edge_angle_rad · d_t), d_t [m] the distance between its bounding box and the focus
+/// box (the sensors' bounding box; 0 where they overlap). Far surfaces then get about the same angular
+/// resolution, seen from the sensors, as near ones at d = max_edge_m / max_edge_angle_rad: the cost of the
+/// bounce follows the sensors, not the model (a city block around one office floor). max_edge_angle_rad
+/// ∈ [0, 1] (0: refine_geometry(geometry, max_edge_m)). Measured in references/transfer_accuracy.md.
+SceneGeometry refine_geometry(const SceneGeometry& geometry, double max_edge_m, const Vec3& focus_lo,
+                              const Vec3& focus_hi, double max_edge_angle_rad);
+
 /// A point where transfer, illuminance or sun visibility is wanted (a sensor): position [m], unit normal.
 struct SamplePoint {
   Vec3 position;
@@ -131,6 +140,7 @@ enum class DirectionMode {
 struct TransferSettings {
   int bands = 3;                  ///< SH bands n (n² coefficients), [1, 64]
   int rays = 256;                 ///< rays per point, [1, 1 048 576]
+  int sensor_rays = 0;            ///< rays per sensor instead, when > 0 (vertices keep `rays`), [0, 1 048 576]
   int bounces = 1;                ///< interreflection bounces k, [0, 64]
   std::uint64_t seed = 1;
   DirectionMode direction_mode = DirectionMode::SharedPerNormal;
@@ -214,9 +224,19 @@ std::vector<Vec3> sensor_ray_origins(const RayScene& scene, std::span<const Samp
 struct SensorTransferSettings {
   int bands = 3;              ///< [1, 64]
   int direct_rays = 4096;     ///< [1, 1 048 576]
-  int bounce_rays = 256;      ///< [1, 1 048 576]
+  int bounce_rays = 256;      ///< rays per bounce-mesh vertex, [1, 1 048 576]
+  /// rays of each sensor's gather of the interreflected light (its last bounce, from the vertices), 0 =
+  /// bounce_rays, [0, 1 048 576]. The sensors' gathers carry most of the interreflection's noise at a
+  /// sensor (the vertices' noise is averaged by their interpolation), and there are few sensors: more
+  /// rays here are cheap (references/transfer_accuracy.md).
+  int sensor_bounce_rays = 0;
   int bounces = 8;            ///< [0, 64]
   double max_edge_m = 0.5;    ///< refinement of the bounce mesh [m], > 0
+  /// > 0: the bounce mesh coarsens away from the sensors (refine_geometry with a focus box), [0, 1] rad.
+  double max_edge_angle_rad = 0.0;
+  /// The focus box of that refinement [m]; when min > max (the default), the box of `sensors`. A shard
+  /// passes the box of all sensors, so that every shard refines the same mesh (bit-identical merges).
+  Vec3 focus_lo{1.0}, focus_hi{0.0};
   /// Reinhart MF of the direct light's sky-patch coefficients (pass 1), 0 = SH only, [0, 32].
   int sky_patches = 0;
   int sky_patch_depth = 4;    ///< refinement levels of the sky-patch quadrature (TransferSettings), [1, 10]
@@ -240,6 +260,11 @@ struct SensorTransfer {
 
 SensorTransfer compute_sensor_transfer(const SceneGeometry& geometry, std::span<const SamplePoint> sensors,
                                        const SensorTransferSettings& settings, const ProgressCallback& progress = {});
+
+/// The geometry compute_sensor_transfer traces (SensorTransfer::scene): refined as the settings say when
+/// it reflects and bounces (or vertex output is asked), else the geometry itself.
+SceneGeometry sensor_transfer_geometry(const SceneGeometry& geometry, std::span<const SamplePoint> sensors,
+                                       const SensorTransferSettings& settings);
 
 // ---- The sun (not in the SH, DESIGN.md §4) ----------------------------------------------------------
 
