@@ -174,6 +174,7 @@ int run(Options o) {
   summary["settings"]["sun_algorithm"] = o.sun.algorithm;
   summary["settings"]["sun_bounce"] = o.sun_bounce;
   summary["transfer"] = r.transfer_summary;
+  summary["transfer_stats"] = apps::transfer_stats_json(r.transfer_direct_stats, r.transfer_bounce_stats);
   {
     std::size_t patch_hours = 0;
     for (const auto& h : r.hour_info) patch_hours += h.daylit && h.basis == dl::SkyBasis::Patches ? 1 : 0;
@@ -260,6 +261,7 @@ int run(Options o) {
                         {"sun_bounce_cpu_s", t.sun_bounce_cpu_s}, {"products_cpu_s", t.product_cpu_s},
                         {"metrics_cpu_s", t.metrics_cpu_s}, {"hourly_wall_s", t.hourly_wall_s},
                         {"annual_wall_s", t.total_wall_s}, {"annual_cpu_s", t.total_cpu_s},
+                        {"peak_memory_mb", apps::peak_memory_mb()},
                         {"sun_rays", r.sun_rays}};
 
   // ---- Files (each written atomically; the directory is created) ----------------------------------------

@@ -173,6 +173,7 @@ int run(Options o) {
                          "comes on top (references/accuracy/accuracy.md)"}};
   }
   summary["transfer"] = r.transfer_summary;
+  summary["transfer_stats"] = apps::transfer_stats_json(r.transfer_direct_stats, r.transfer_bounce_stats);
   ordered_json jt = ordered_json::array();
   for (const auto& st : r.times) {
     std::vector<double> total(n);
@@ -267,7 +268,9 @@ int run(Options o) {
   }
   summary["timings"] = {{"load_wall_s", r.timings.load_wall_s}, {"transfer_wall_s", r.timings.transfer_wall_s},
                         {"sun_wall_s", r.timings.sun_wall_s}, {"evaluate_wall_s", r.timings.evaluate_wall_s},
-                        {"study_wall_s", r.timings.total_wall_s}, {"study_cpu_s", cpu_total}};
+                        {"study_wall_s", r.timings.total_wall_s}, {"study_cpu_s", cpu_total},
+                        {"transfer_cpu_s", r.timings.transfer_cpu_s}, {"sun_and_evaluate_cpu_s", r.timings.sun_cpu_s},
+                        {"peak_memory_mb", apps::peak_memory_mb()}};
 
   // ---- Files (each written atomically; the directory is created) ----------------------------------------
   const fs::path out = o.out;

@@ -24,8 +24,11 @@ bool ProgressBar::update(double fraction) {
   constexpr int kWidth = 30;
   const int filled = static_cast<int>(f * kWidth);
   const double elapsed = std::chrono::duration<double>(now - m_start).count();
-  std::fprintf(stderr, "\r%s [%.*s%*s] %5.1f%% %6.1fs", m_label.c_str(), filled, "##############################",
-               kWidth - filled, "", 100.0 * f, elapsed);
+  // Remaining time, linear in the fraction done (shown once 2 % are done and 2 s have passed).
+  char eta[32] = "";
+  if (f >= 0.02 && f < 1.0 && elapsed >= 2.0) std::snprintf(eta, sizeof eta, ", ~%.0fs left", elapsed * (1.0 - f) / f);
+  std::fprintf(stderr, "\r%s [%.*s%*s] %5.1f%% %6.1fs%-18s", m_label.c_str(), filled, "##############################",
+               kWidth - filled, "", 100.0 * f, elapsed, eta);
   std::fflush(stderr);
   return true;
 }

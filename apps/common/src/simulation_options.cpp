@@ -2,9 +2,32 @@
 
 #include <sstream>
 
+#include <sys/resource.h>
+
 #include "daylight/sky_basis.hpp"
 
 namespace apps {
+
+nlohmann::ordered_json transfer_stats_json(const dl::TransferStats& direct, const dl::TransferStats& bounce) {
+  auto one = [](const dl::TransferStats& s) {
+    return nlohmann::ordered_json{{"sensors", s.sensor_points},
+                                  {"bounce_mesh_vertices", s.vertex_points},
+                                  {"occlusion_rays", s.occlusion_rays},
+                                  {"closest_hit_rays", s.closest_hit_rays},
+                                  {"sky_patch_rays", s.patch_rays + s.patch_extra_rays},
+                                  {"stored_gather_entries", s.gather_entries},
+                                  {"gathers_stored", s.gathers_stored},
+                                  {"vertex_bounce_passes", s.vertex_bounce_passes},
+                                  {"wall_s", s.wall_s}};
+  };
+  return {{"direct", one(direct)}, {"bounce", one(bounce)}};
+}
+
+double peak_memory_mb() {
+  struct rusage u {};
+  if (getrusage(RUSAGE_SELF, &u) != 0) return 0.0;
+  return static_cast<double>(u.ru_maxrss) / 1024.0;  // Linux: kilobytes
+}
 
 void SimulationOptions::add_to(CLI::App& app) {
   StudySettings& s = settings;

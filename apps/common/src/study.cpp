@@ -58,6 +58,8 @@ StudyResult run_study(const StudyInput& in, const std::function<bool(double)>& p
   r.sun_hours = std::move(lr.sun_hours);
   r.mean_daylight_factor_pct = std::move(lr.mean_daylight_factor_pct);
   r.transfer_summary = std::move(lr.transfer_summary);
+  r.transfer_direct_stats = lr.transfer_direct_stats;
+  r.transfer_bounce_stats = lr.transfer_bounce_stats;
   r.patch_transfer = lr.patch_transfer;
   r.scene_triangles = lr.scene_triangles;
   r.bounce_triangles = lr.bounce_triangles;

@@ -249,6 +249,8 @@ AnnualResult run_annual(const AnnualInput& in, const std::function<bool(double)>
   r.timings.transfer_wall_s = seconds_since(t0);
   r.timings.transfer_cpu_s = process_cpu_s() - c0;
   r.transfer_summary = transfer.summary();
+  r.transfer_direct_stats = transfer.direct_stats;
+  r.transfer_bounce_stats = transfer.bounce_stats;
   const RayScene& scene = *transfer.scene;
   r.bounce_triangles = scene.geometry().triangles.size();
   const SensorSkyTransfer& T = transfer.sky;

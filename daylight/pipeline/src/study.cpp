@@ -158,16 +158,21 @@ StudyResult run_study(const StudyInput& in, const std::function<bool(double)>& p
   // Transfer: direct light with `rays` per sensor, the bounces on the refined mesh (two passes, see
   // compute_sensor_transfer); the refined scene serves the sun as well.
   auto t0 = std::chrono::steady_clock::now();
+  std::clock_t c0 = std::clock();
   const SensorTransferSettings ts = in.settings.transfer_settings(need_patches);
   const auto transfer = compute_sensor_transfer(in.geometry, points, ts, [&](double f) { return report(0.9 * f); });
   const RayScene& scene = *transfer.scene;
   r.bounce_triangles = scene.geometry().triangles.size();
   r.transfer_summary = transfer.summary();
+  r.transfer_direct_stats = transfer.direct_stats;
+  r.transfer_bounce_stats = transfer.bounce_stats;
   r.timings.transfer_wall_s = seconds_since(t0);
+  r.timings.transfer_cpu_s = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
 
   // The sun: geometric visibility whenever it is above the horizon (sun-exposure hours), its light only
   // for sky models with a sun.
   t0 = std::chrono::steady_clock::now();
+  c0 = std::clock();
   const bool sky_has_sun_model = sky_model_has_sun(in.sky.model, in.sky.cie_type);
   std::unique_ptr<SunBounceGather> gather;
   SunSettings sun_settings;
@@ -211,6 +216,7 @@ StudyResult run_study(const StudyInput& in, const std::function<bool(double)>& p
     report(0.9 + 0.1 * static_cast<double>(k + 1) / static_cast<double>(r.times.size()));
   }
   r.timings.sun_wall_s = seconds_since(t0) - evaluate_s;
+  r.timings.sun_cpu_s = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;  // with the evaluation
   r.timings.evaluate_wall_s = evaluate_s;
 
   r.sun_hours.assign(n, 0.0);

@@ -12,6 +12,13 @@
 
 namespace apps {
 
+/// What the two passes of a sensor transfer traced (summary.json "transfer_stats", every program):
+/// {"direct": {...}, "bounce": {...}} with sensors, vertices, rays by kind, stored gather entries, wall time.
+nlohmann::ordered_json transfer_stats_json(const dl::TransferStats& direct, const dl::TransferStats& bounce);
+
+/// The process's peak resident memory so far [MB] (getrusage ru_maxrss; 0 where unavailable).
+double peak_memory_mb();
+
 struct SimulationOptions {
   StudySettings settings;
   std::string sky_basis = "auto";  ///< auto | sh | patches (dl::parse_sky_basis_mode)

@@ -39,6 +39,7 @@ struct StudyResult {
   std::vector<double> sun_hours;   ///< per sensor, Σ visibility × weight_h [h]
   std::optional<std::vector<double>> mean_daylight_factor_pct;  ///< per sensor, mean over the times
   std::string transfer_summary;
+  dl::TransferStats transfer_direct_stats, transfer_bounce_stats;
   bool patch_transfer = false;     ///< the transfer has sky-patch coefficients (some time needed them)
   std::size_t scene_triangles = 0, bounce_triangles = 0;
   StudyTimings timings;

@@ -164,6 +164,7 @@ struct AnnualResult {
   AnnualAreaMetrics area_metrics;
   std::size_t daylit_hours = 0, sun_hours = 0, perez_guarded_hours = 0;
   std::string transfer_summary;
+  TransferStats transfer_direct_stats, transfer_bounce_stats;  ///< rays, points, stored gathers of the two passes
   bool patch_transfer = false;
   std::size_t scene_triangles = 0, bounce_triangles = 0;
   std::uint64_t sun_rays = 0;

@@ -102,6 +102,7 @@ struct StudyTime {
 
 struct StudyTimings {
   double load_wall_s = 0.0, transfer_wall_s = 0.0, sun_wall_s = 0.0, evaluate_wall_s = 0.0;
+  double transfer_cpu_s = 0.0, sun_cpu_s = 0.0;  ///< this process's CPU time: transfer; sun and evaluation
   double total_wall_s = 0.0, total_cpu_s = 0.0;
   double reference_wall_s = 0.0;  ///< the brute-force reference, not included in total_*
 };
@@ -111,6 +112,7 @@ struct StudyResult {
   std::vector<double> sun_hours;   ///< per sensor, Σ visibility × weight_h [h]
   std::optional<std::vector<double>> mean_daylight_factor_pct;  ///< per sensor, mean over the times
   std::string transfer_summary;
+  TransferStats transfer_direct_stats, transfer_bounce_stats;  ///< rays, points, stored gathers of the two passes
   bool patch_transfer = false;     ///< the transfer has sky-patch coefficients (some time needed them)
   std::size_t scene_triangles = 0, bounce_triangles = 0;
   StudyTimings timings;            ///< load_wall_s is the caller's (0 here)
