@@ -4,6 +4,7 @@
 
 #include <sys/resource.h>
 
+#include "daylight/error.hpp"
 #include "daylight/sky_basis.hpp"
 
 namespace apps {
@@ -43,6 +44,10 @@ void SimulationOptions::add_to(CLI::App& app) {
                  "Bounce mesh away from the sensors: edges up to this angle (seen from the sensors' bounding box) times "
                  "the distance, degrees; 0 = --max-edge everywhere [0, 45]")
       ->capture_default_str();
+  app.add_option("--far-vertex-rays", far_vertex_rays,
+                 "Bounce-mesh vertices far from the sensors where the mesh is finer than --max-edge-angle: fewer (rays in "
+                 "proportion to the vertex's share of the solid angle, at least 8) or all (--bounce-rays each)")
+      ->capture_default_str();
   app.add_option("--sun-disc-samples", s.sun_disc_samples, "Visibility rays over the sun's disc [1, 256]")->capture_default_str();
   app.add_option("--sun-bounce-rays", s.sun_bounce_rays, "Gather rays per sensor for the sun's interreflection [16, 65536]")
       ->capture_default_str();
@@ -70,6 +75,9 @@ StudySettings SimulationOptions::resolve() const {
   StudySettings s = settings;
   s.sky_basis = dl::parse_sky_basis_mode(sky_basis);
   s.max_edge_angle_rad = dl::deg_to_rad(max_edge_angle_deg);
+  if (far_vertex_rays != "fewer" && far_vertex_rays != "all")
+    throw dl::InvalidArgument("--far-vertex-rays = '" + far_vertex_rays + "' (valid: fewer, all)");
+  s.far_vertex_ray_falloff = far_vertex_rays == "fewer";
   s.validate();
   s.basis_settings().validate();
   return s;
@@ -82,7 +90,7 @@ std::string SimulationOptions::transfer_text(bool patches) const {
   t << "bands=" << s.bands << " rays=" << (patches ? s.sky_patch_rays : s.rays) << " bounce_rays=" << s.bounce_rays
     << (s.sensor_bounce_rays > 0 ? " gather_rays=" + std::to_string(s.sensor_bounce_rays) : std::string())
     << " bounces=" << s.bounces << " max_edge_m=" << s.max_edge_m << " seed=" << s.seed;
-  if (max_edge_angle_deg > 0.0) t << " max_edge_angle_deg=" << max_edge_angle_deg;  // (absent: keys as before)
+  if (max_edge_angle_deg > 0.0) t << " max_edge_angle_deg=" << max_edge_angle_deg << " far_vertex_rays=" << far_vertex_rays;
   if (patches)
     t << " sky_patches=MF" << s.sky_patches << "/depth" << s.sky_patch_depth << " bounce_sky_patches=MF" << s.bounce_sky_patches;
   else
@@ -94,7 +102,7 @@ nlohmann::ordered_json SimulationOptions::summary_json() const {
   const StudySettings& s = settings;
   return {{"bands", s.bands}, {"rays", s.rays}, {"bounce_rays", s.bounce_rays}, {"gather_rays", s.sensor_bounce_rays},
           {"bounces", s.bounces},
-          {"max_edge_m", s.max_edge_m}, {"max_edge_angle_deg", max_edge_angle_deg}, {"sun_disc_samples", s.sun_disc_samples}, {"sun_bounce_rays", s.sun_bounce_rays},
+          {"max_edge_m", s.max_edge_m}, {"max_edge_angle_deg", max_edge_angle_deg}, {"far_vertex_rays", far_vertex_rays}, {"sun_disc_samples", s.sun_disc_samples}, {"sun_bounce_rays", s.sun_bounce_rays},
           {"seed", s.seed}, {"sky_basis", sky_basis}, {"sky_patches_mf", s.sky_patches},
           {"sky_patch_depth", s.sky_patch_depth}, {"sky_patch_rays", s.sky_patch_rays},
           {"bounce_sky_patches_mf", s.bounce_sky_patches}, {"sh_error_target", s.sh_error_target}};

@@ -49,6 +49,7 @@ SensorTransferSettings StudySettings::transfer_settings(bool patches) const {
   ts.bounces = bounces;
   ts.max_edge_m = max_edge_m;
   ts.max_edge_angle_rad = max_edge_angle_rad;
+  ts.vertex_ray_falloff = far_vertex_ray_falloff;
   ts.seed = seed;
   ts.threads = threads;
   ts.sky_patches = patches ? sky_patches : 0;

@@ -2,6 +2,8 @@
 
 #include <limits>
 
+#include <utility>
+
 #include "daylight/error.hpp"
 #include "daylight/transfer/transfer.hpp"
 
@@ -14,6 +16,19 @@ std::string SensorTransfer::summary() const {
 }
 
 namespace {
+
+// The settings' focus box, or the sensors' bounding box when it is unset (empty, lo > hi, without sensors).
+std::pair<Vec3, Vec3> focus_box(std::span<const SamplePoint> sensors, const SensorTransferSettings& s) {
+  Vec3 lo = s.focus_lo, hi = s.focus_hi;
+  if (lo.x <= hi.x && lo.y <= hi.y && lo.z <= hi.z) return {lo, hi};
+  lo = Vec3(std::numeric_limits<double>::infinity());
+  hi = -lo;
+  for (const SamplePoint& p : sensors) {
+    lo = glm::min(lo, p.position);
+    hi = glm::max(hi, p.position);
+  }
+  return {lo, hi};
+}
 
 bool reflects(const SceneGeometry& g) {
   for (std::size_t t = 0; t < g.triangle_reflectance.size(); ++t)
@@ -29,16 +44,8 @@ SceneGeometry sensor_transfer_geometry(const SceneGeometry& geometry, std::span<
   require_in_range("refinement max edge angle [rad]", s.max_edge_angle_rad, 0.0, 1.0, "rad");
   if (!((s.bounces > 0 && reflects(geometry)) || s.vertex_output)) return geometry;
   if (!(s.max_edge_angle_rad > 0.0)) return refine_geometry(geometry, s.max_edge_m);
-  Vec3 lo = s.focus_lo, hi = s.focus_hi;
-  if (lo.x > hi.x || lo.y > hi.y || lo.z > hi.z) {
-    if (sensors.empty()) return refine_geometry(geometry, s.max_edge_m);
-    lo = Vec3(std::numeric_limits<double>::infinity());
-    hi = -lo;
-    for (const SamplePoint& p : sensors) {
-      lo = glm::min(lo, p.position);
-      hi = glm::max(hi, p.position);
-    }
-  }
+  const auto [lo, hi] = focus_box(sensors, s);
+  if (lo.x > hi.x) return refine_geometry(geometry, s.max_edge_m);  // no sensors
   return refine_geometry(geometry, s.max_edge_m, lo, hi, s.max_edge_angle_rad);
 }
 
@@ -74,6 +81,13 @@ SensorTransfer compute_sensor_transfer(const SceneGeometry& geometry, std::span<
   if (bounce_pass || s.vertex_output) {
     ts.rays = s.bounce_rays;
     ts.sensor_rays = s.sensor_bounce_rays;
+    if (s.max_edge_angle_rad > 0.0 && s.vertex_ray_falloff) {
+      ts.vertex_ray_falloff.angle_rad = s.max_edge_angle_rad;
+      ts.vertex_ray_falloff.max_edge_m = s.max_edge_m;
+      const auto [lo, hi] = focus_box(sensors, s);
+      ts.vertex_ray_falloff.focus_lo = lo;
+      ts.vertex_ray_falloff.focus_hi = hi;
+    }
     ts.bounces = s.bounces;
     ts.seed = s.seed + 1;
     ts.vertex_output = s.vertex_output;

@@ -85,6 +85,7 @@ struct Points {
   std::vector<Vec3> normal;  // unit
   std::uint64_t stream = 0;
   int rays = 0;              // directions per point
+  std::vector<int> point_rays;  // per point instead, when not empty (VertexRayFalloff)
   std::size_t index_offset = 0;
   std::vector<std::uint32_t> order;
   std::optional<VertexSupport> support;  // mesh vertices: each ray starts in the vertex's support (φ_v)
@@ -639,7 +640,7 @@ class Tracer {
 
   const DirectionTable& table_for(Scratch& sc, const Points& pts, std::size_t p) {
     const Vec3& n = pts.normal[p];
-    const int N = pts.rays;
+    const int N = pts.point_rays.empty() ? pts.rays : pts.point_rays[p];
     auto fill = [&](DirectionTable& t, double su, double sv, double rot) {
       const auto Ns = static_cast<std::size_t>(N);
       t.dirs.resize(Ns);
@@ -960,6 +961,29 @@ Points make_vertex_points(const RayScene& scene, const TransferSettings& s) {
   pts.stream = kStreamVertices;
   pts.rays = s.rays;
   vertex_ray_origins(scene, pts.origin, pts.normal);
+  const VertexRayFalloff& f = s.vertex_ray_falloff;
+  if (f.angle_rad > 0.0 && f.focus_lo.x <= f.focus_hi.x && f.focus_lo.y <= f.focus_hi.y && f.focus_lo.z <= f.focus_hi.z) {
+    const auto& g = scene.geometry();
+    std::vector<double> edge(g.positions.size(), 0.0);  // longest incident edge of each vertex
+    for (std::size_t t = 0; t < g.triangles.size(); ++t) {
+      if (g.is_glazing(t)) continue;
+      const auto& tri = g.triangles[t];
+      for (int k = 0; k < 3; ++k) {
+        const double e = glm::length(g.positions[tri[static_cast<std::size_t>(k)]] - g.positions[tri[static_cast<std::size_t>((k + 1) % 3)]]);
+        for (int j : {k, (k + 1) % 3}) edge[tri[static_cast<std::size_t>(j)]] = std::max(edge[tri[static_cast<std::size_t>(j)]], e);
+      }
+    }
+    pts.point_rays.assign(g.positions.size(), s.rays);
+    for (std::size_t v = 0; v < g.positions.size(); ++v) {
+      const Vec3& x = g.positions[v];
+      const Vec3 gap = glm::max(Vec3(0.0), glm::max(x - f.focus_hi, f.focus_lo - x));
+      const double target = std::max(f.max_edge_m, f.angle_rad * glm::length(gap));
+      const double share = std::min(1.0, std::pow(std::max(edge[v], f.max_edge_m) / target, 2.0));
+      int n = s.rays;
+      while (n > f.min_rays && n > share * s.rays) n /= 2;  // a power-of-two fraction (few direction tables)
+      pts.point_rays[v] = std::max(std::min(f.min_rays, s.rays), n);
+    }
+  }
   pts.support = vertex_support(scene.geometry());
   pts.order = morton_order(pts.origin);
   return pts;
@@ -1142,8 +1166,9 @@ TransferResult compute_transfer(const RayScene& scene, std::span<const SamplePoi
   st.sensor_points = S;
   st.vertex_points = V;
   const double entry_bytes = static_cast<double>(sizeof(GatherEntry));
-  const bool store = bounces > 0 && static_cast<double>(V) * 3.0 * s.rays * entry_bytes <=
-                                        static_cast<double>(s.gather_memory_limit_bytes);
+  double vertex_rays = static_cast<double>(V) * s.rays;
+  if (!vp.point_rays.empty()) vertex_rays = std::accumulate(vp.point_rays.begin(), vp.point_rays.end(), 0.0);
+  const bool store = bounces > 0 && 3.0 * vertex_rays * entry_bytes <= static_cast<double>(s.gather_memory_limit_bytes);
   st.gathers_stored = store;
   const double total_work = static_cast<double>(S) + static_cast<double>(V) * (1.0 + passes);
   std::atomic<bool> cancel{false};

@@ -22,7 +22,8 @@ double peak_memory_mb();
 struct SimulationOptions {
   StudySettings settings;
   std::string sky_basis = "auto";  ///< auto | sh | patches (dl::parse_sky_basis_mode)
-  double max_edge_angle_deg = 10.0;  ///< --max-edge-angle (StudySettings::max_edge_angle_rad, in degrees)
+  double max_edge_angle_deg = 10.0;
+  std::string far_vertex_rays = "fewer";  ///< --far-vertex-rays fewer|all (StudySettings::far_vertex_ray_falloff)  ///< --max-edge-angle (StudySettings::max_edge_angle_rad, in degrees)
 
   /// --bands, --rays, --bounce-rays, --bounces, --max-edge, --max-edge-angle, --sun-disc-samples, --sun-bounce-rays,
   /// --sky-basis, --sky-patches, --sky-patch-depth, --sky-patch-rays, --bounce-sky-patches,

@@ -42,6 +42,8 @@ struct StudySettings {
   /// bounce mesh away from the sensors: edges up to this angle × the distance from the sensors' box
   /// [rad], [0, 1]; 0 = uniform refinement (SensorTransferSettings::max_edge_angle_rad)
   double max_edge_angle_rad = 0.17453292519943295;  // 10°
+  /// far vertices of a mesh finer than that angle trace fewer rays (dl::VertexRayFalloff); false: all `bounce_rays`
+  bool far_vertex_ray_falloff = true;
   int sun_disc_samples = 1;   ///< visibility rays over the sun's disc (penumbra), [1, 256]
   int sun_bounce_rays = 4096; ///< gather rays per sensor for the sun's interreflected part, [16, 65536]; low suns need
                               ///< many (sidelit room, sun 15°: 256 rays 5.0 % mean error, 4096 rays 1.2 %)

@@ -137,10 +137,24 @@ enum class DirectionMode {
   PerPoint,  ///< directions rotated and shifted per point (seed, index): independent errors, basis per ray
 };
 
+/// Fewer rays for mesh vertices far from the sensors where the mesh is finer than it needs to be there:
+/// a vertex whose longest incident edge e is below the target edge e_t = max(max_edge_m, angle_rad · d)
+/// (d: its distance from the focus box) traces rays × (max(e, max_edge_m)/e_t)² rays, rounded down to a
+/// power of two, at least min_rays. The rays per unit of solid angle seen from the sensors stay those of
+/// a mesh refined to e_t (far fine input — a ground tessellated at 0.25 m — is not coarsened, but its many
+/// vertices share the work); near the sensors (e_t = max_edge_m) nothing changes. angle_rad = 0: off.
+struct VertexRayFalloff {
+  double angle_rad = 0.0;
+  double max_edge_m = 0.5;
+  Vec3 focus_lo{1.0}, focus_hi{0.0};
+  int min_rays = 8;
+};
+
 struct TransferSettings {
   int bands = 3;                  ///< SH bands n (n² coefficients), [1, 64]
   int rays = 256;                 ///< rays per point, [1, 1 048 576]
   int sensor_rays = 0;            ///< rays per sensor instead, when > 0 (vertices keep `rays`), [0, 1 048 576]
+  VertexRayFalloff vertex_ray_falloff;  ///< fewer rays for far vertices of a fine mesh (off by default)
   int bounces = 1;                ///< interreflection bounces k, [0, 64]
   std::uint64_t seed = 1;
   DirectionMode direction_mode = DirectionMode::SharedPerNormal;
@@ -237,6 +251,8 @@ struct SensorTransferSettings {
   /// The focus box of that refinement [m]; when min > max (the default), the box of `sensors`. A shard
   /// passes the box of all sensors, so that every shard refines the same mesh (bit-identical merges).
   Vec3 focus_lo{1.0}, focus_hi{0.0};
+  /// With max_edge_angle_rad > 0: fewer rays for far vertices of a mesh finer than that (VertexRayFalloff).
+  bool vertex_ray_falloff = true;
   /// Reinhart MF of the direct light's sky-patch coefficients (pass 1), 0 = SH only, [0, 32].
   int sky_patches = 0;
   int sky_patch_depth = 4;    ///< refinement levels of the sky-patch quadrature (TransferSettings), [1, 10]
