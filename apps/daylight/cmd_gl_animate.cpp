@@ -174,7 +174,7 @@ int run(Options& o) {
     renderer.set_lighting(updater.update(sky));
     frame_cpu_s += static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
     scene.update_sun(sky, false, scene.has_bounce());
-    if (scene.has_bounce()) renderer.update_sun_bounce(scene.sun_bounce);
+    if (scene.has_bounce()) renderer.update_sun_bounce(scene.sun_bounce, scene.back_sun_bounce);
     renderer.render(camera);
     render::ToneSettings ts;
     ts.op = op;

@@ -43,6 +43,7 @@ struct Options {
   std::string fc_scale = "log";
   int fc_bands = 0;
   bool no_sky = false;
+  bool no_pane_reflection = false;
   bool quiet = false;
   std::string command_line;
 };
@@ -91,6 +92,7 @@ int run(Options& o) {
   settings.shadow_map_size = o.shadow_map_size;
   settings.sun_bounce = scene.has_bounce();
   settings.draw_sky = !o.no_sky;
+  settings.pane_reflection = !o.no_pane_reflection;
   renderer.set_settings(settings);
   render::gl::Camera camera;
   if (!o.camera_position.empty()) {
@@ -195,6 +197,8 @@ apps::CommandRun setup_render(CLI::App& app) {
   app.add_option("--fc-scale", o->fc_scale, "False-colour scale: log or linear")->capture_default_str();
   app.add_option("--fc-bands", o->fc_bands, "False-colour bands, 0 = continuous, [2, 64]")->capture_default_str();
   app.add_flag("--no-sky", o->no_sky, "Black background instead of the sky (the lighting is unchanged)");
+  app.add_flag("--no-pane-reflection", o->no_pane_reflection,
+               "Glass panes show only what lies behind them (× τ(θ)), not R(θ) × the sky in the mirror direction");
   app.add_flag("--quiet", o->quiet, "No progress messages on stderr");
   o->sky.add_to(app, "cie:12");
   o->sun.add_to(app);

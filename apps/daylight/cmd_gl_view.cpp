@@ -124,8 +124,8 @@ void update_lighting(Viewer& v) {
   const bool need_vis = v.shadow == render::gl::SunShadow::PerVertex;
   if (need_vis || v.scene->has_bounce()) {
     v.scene->update_sun(*v.sky, need_vis, v.scene->has_bounce());
-    if (need_vis) v.renderer->update_sun_visibility(v.scene->sun_visibility);
-    if (v.scene->has_bounce()) v.renderer->update_sun_bounce(v.scene->sun_bounce);
+    if (need_vis) v.renderer->update_sun_visibility(v.scene->sun_visibility, v.scene->back_sun_visibility);
+    if (v.scene->has_bounce()) v.renderer->update_sun_bounce(v.scene->sun_bounce, v.scene->back_sun_bounce);
   }
   v.update_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   v.lighting_dirty = false;

@@ -6,6 +6,13 @@
 // (one ρ per vertex) → vertex transfer with Embree (dl::compute_transfer, vertex output, k bounces) →
 // float arrays. Per sun direction: per-vertex sun visibility (one ray or several over the disc) and the
 // sun's interreflected illuminance per lux of E_vn (dl::SunBounceGather), both optional.
+// Glass materials stay panes through every step (dl::SceneGeometry::glazings, triangle_glazing): the transfer
+// and the sun rays carry τ(θ) through them, and the renderer draws them transparent (SceneBuffers::panes).
+// Back sides (--back-sides traced, the default): the transfer at vertices is one-sided (front = the normal's
+// side), so each vertex also gets the transfer of its back side — the same rays for −n as sensors of
+// compute_transfer (sky, ground and the light interreflected by the front faces; back faces reflect nothing
+// in the transfer, DESIGN.md §4) — and its own sun visibility and bounce: about twice the precomputation
+// and the per-sun bounce work. --back-sides front shows the front side's sky light on the back (no cost).
 
 #include <algorithm>
 #include <array>
@@ -38,6 +45,7 @@ struct PrtSceneOptions : apps::SceneFrameOptions {
   int sun_bounce_rays = 32;       ///< 0 = no sun interreflection, else [8, 4096]
   int sun_disc_samples = 1;       ///< per-vertex sun visibility rays, [1, 256]
   int threads = 0;
+  std::string back_sides = "traced";  ///< traced | front (file comment)
 
   void add_to(CLI::App& app) {
     apps::SceneFrameOptions::add_to(app);
@@ -55,6 +63,10 @@ struct PrtSceneOptions : apps::SceneFrameOptions {
         ->capture_default_str();
     app.add_option("--threads", threads, "Worker threads for the precomputation, 0 = all, [0, 1024]")
         ->capture_default_str();
+    app.add_option("--back-sides", back_sides,
+                   "Back sides of opaque surfaces: traced (their own transfer, sun visibility and bounce; about twice "
+                   "the precomputation) or front (they show the front side's sky light; no cost)")
+        ->capture_default_str();
   }
 
   void validate() const {
@@ -66,6 +78,8 @@ struct PrtSceneOptions : apps::SceneFrameOptions {
     if (sun_bounce_rays != 0) dl::require_in_range("--sun-bounce-rays", sun_bounce_rays, 8, 4096);
     dl::require_in_range("--sun-disc-samples", sun_disc_samples, 1, 256);
     dl::require_in_range("--threads", threads, 0, 1024);
+    if (back_sides != "traced" && back_sides != "front")
+      throw dl::InvalidArgument("--back-sides = '" + back_sides + "' (valid: traced, front)");
   }
 };
 
@@ -77,6 +91,11 @@ class PrtScene {
   std::vector<std::uint32_t> indices;
   std::vector<float> sun_visibility, sun_bounce;  // per vertex (filled by update_sun)
   std::vector<float> transfer_direct, ground_direct;  // without interreflection (prepare(..., true))
+  // The back sides (normal −n), empty with --back-sides front; same layout as the front arrays.
+  std::vector<float> back_transfer, back_ground, back_sun_visibility, back_sun_bounce;
+  std::vector<float> back_transfer_direct, back_ground_direct;
+  std::vector<dl::Glazing> panes;            // pane types
+  std::vector<std::int32_t> triangle_pane;   // per triangle (indices / 3): pane, −1 opaque; empty without panes
   std::string summary;                           // one line: triangles, vertices, transfer statistics
   double precompute_wall_s = 0.0;
 
@@ -92,6 +111,12 @@ class PrtScene {
     b.sun_visibility = sun_visibility;
     b.sun_bounce = sun_bounce;
     b.indices = indices;
+    b.back_transfer = direct_only && !back_transfer_direct.empty() ? back_transfer_direct : back_transfer;
+    b.back_ground_transfer = direct_only && !back_ground_direct.empty() ? back_ground_direct : back_ground;
+    b.back_sun_visibility = back_sun_visibility;
+    b.back_sun_bounce = back_sun_bounce;
+    b.panes = panes;
+    b.triangle_pane = triangle_pane;
     return b;
   }
 
@@ -111,6 +136,8 @@ class PrtScene {
     const std::size_t nv = g.positions.size();
     m_points.resize(nv);
     for (std::size_t v = 0; v < nv; ++v) m_points[v] = {g.positions[v], g.normals[v]};
+    m_back_points.clear();
+    if (o.back_sides == "traced") m_back_points = back_side_points(*m_scene);
 
     dl::TransferSettings ts;
     ts.bands = o.bands;
@@ -118,7 +145,7 @@ class PrtScene {
     ts.bounces = o.bounces;
     ts.threads = o.threads;
     ts.vertex_output = true;
-    const dl::TransferResult tr = dl::compute_transfer(*m_scene, {}, ts, progress);
+    const dl::TransferResult tr = dl::compute_transfer(*m_scene, m_back_points, ts, progress);
     bands = o.bands;
     const std::size_t k = static_cast<std::size_t>(bands * bands);
     if (tr.vertices.points != nv || tr.vertices.bands != bands)
@@ -137,6 +164,11 @@ class PrtScene {
       for (std::size_t i = 0; i < k; ++i) transfer[v * k + i] = static_cast<float>(tr.vertices.sky[v * k + i]);
       ground[v] = static_cast<float>(tr.vertices.ground[v]);
     }
+    const bool back = !m_back_points.empty();
+    back_transfer = back ? to_floats(tr.sensors.sky) : std::vector<float>{};
+    back_ground = back ? to_floats(tr.sensors.ground) : std::vector<float>{};
+    back_transfer_direct = back && with_direct ? to_floats(tr.sensors_direct.sky) : std::vector<float>{};
+    back_ground_direct = back && with_direct ? to_floats(tr.sensors_direct.ground) : std::vector<float>{};
     transfer_direct.clear();
     ground_direct.clear();
     if (with_direct && o.bounces > 0) {
@@ -158,12 +190,20 @@ class PrtScene {
         reflectance[v] = static_cast<float>(g.triangle_reflectance[t]);
       }
     }
-    if (o.sun_bounce_rays > 0) m_bounce = std::make_unique<dl::SunBounceGather>(*m_scene, m_points, o.sun_bounce_rays, 7, o.threads);
+    panes = g.glazings;
+    triangle_pane = g.triangle_glazing;
+    std::vector<dl::SamplePoint> gather_points = m_points;  // the back points after the front ones
+    gather_points.insert(gather_points.end(), m_back_points.begin(), m_back_points.end());
+    m_bounce.reset();
+    if (o.sun_bounce_rays > 0) m_bounce = std::make_unique<dl::SunBounceGather>(*m_scene, gather_points, o.sun_bounce_rays, 7, o.threads);
     sun_visibility.assign(nv, 1.0f);
     sun_bounce.assign(nv, 0.0f);
+    back_sun_visibility.assign(back ? nv : 0, 1.0f);
+    back_sun_bounce.assign(back ? nv : 0, 0.0f);
     precompute_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     summary = std::to_string(report.triangles_read) + " triangles read, " + std::to_string(g.triangles.size()) +
-              " rendered, " + std::to_string(nv) + " vertices; transfer: " + tr.stats.summary();
+              " rendered (" + std::to_string(std::count_if(triangle_pane.begin(), triangle_pane.end(), [](std::int32_t p) { return p >= 0; })) +
+              " panes), " + std::to_string(nv) + " vertices" + (back ? " (both sides)" : "") + "; transfer: " + tr.stats.summary();
   }
 
   bool has_bounce() const { return m_bounce != nullptr; }
@@ -173,7 +213,8 @@ class PrtScene {
   // an edge is bisected at its midpoint exactly when it is longer than max_edge_m, a decision that depends
   // on the edge alone, so both triangles sharing an edge split it identically.
   // Per triangle: no long edge → keep; otherwise bisect the longest edge (toward the opposite corner)
-  // and repeat on both halves. Midpoint normals: normalised mean of the endpoint normals.
+  // and repeat on both halves. Midpoint normals: normalised mean of the endpoint normals. Panes are split
+  // like the rest (they carry no vertex state, but a pane left whole beside a split wall would leave a crack).
   static dl::SceneGeometry conforming_refine(const dl::SceneGeometry& g, double max_edge_m) {
     struct Key {
       double v[6];
@@ -187,6 +228,7 @@ class PrtScene {
       }
     };
     dl::SceneGeometry out;
+    out.glazings = g.glazings;
     std::unordered_map<Key, std::uint32_t, KeyHash> index;
     auto vertex = [&](const dl::Vec3& p, const dl::Vec3& n) {
       const Key key{{p.x, p.y, p.z, n.x, n.y, n.z}};
@@ -220,6 +262,7 @@ class PrtScene {
         if (longest < 0) {
           out.triangles.push_back({vertex(c[0].p, c[0].n), vertex(c[1].p, c[1].n), vertex(c[2].p, c[2].n)});
           out.triangle_reflectance.push_back(g.triangle_reflectance[t]);
+          if (!g.triangle_glazing.empty()) out.triangle_glazing.push_back(g.triangle_glazing[t]);
           continue;
         }
         const Corner& a = c[static_cast<std::size_t>(longest)];
@@ -240,8 +283,7 @@ class PrtScene {
     const std::size_t nv = m_points.size();
     std::vector<double> buf(nv, 0.0);
     if (!sky.has_sun()) {
-      std::fill(sun_visibility.begin(), sun_visibility.end(), 0.0f);
-      std::fill(sun_bounce.begin(), sun_bounce.end(), 0.0f);
+      for (auto* a : {&sun_visibility, &sun_bounce, &back_sun_visibility, &back_sun_bounce}) std::fill(a->begin(), a->end(), 0.0f);
       return;
     }
     dl::SunSettings ss;
@@ -250,11 +292,18 @@ class PrtScene {
     if (visibility) {
       dl::sun_visibility(*m_scene, m_points, sky.sun_direction(), sky.sun_angular_radius_rad(), ss, buf);
       for (std::size_t v = 0; v < nv; ++v) sun_visibility[v] = static_cast<float>(buf[v]);
+      if (!m_back_points.empty()) {
+        dl::sun_visibility(*m_scene, m_back_points, sky.sun_direction(), sky.sun_angular_radius_rad(), ss, buf);
+        for (std::size_t v = 0; v < nv; ++v) back_sun_visibility[v] = static_cast<float>(buf[v]);
+      }
     }
     if (bounce && m_bounce) {
       ss.disc_samples = 1;
+      buf.resize(m_bounce->points());
       m_bounce->evaluate(sky.sun_direction(), 1.0, sky.sun_angular_radius_rad(), ss, buf);  // per lux of E_vn
       for (std::size_t v = 0; v < nv; ++v) sun_bounce[v] = static_cast<float>(buf[v]);
+      if (!m_back_points.empty())
+        for (std::size_t v = 0; v < nv; ++v) back_sun_bounce[v] = static_cast<float>(buf[nv + v]);
     }
   }
 
@@ -264,6 +313,8 @@ class PrtScene {
     dl::SceneGeometry out;
     out.triangles.reserve(g.triangles.size());
     out.triangle_reflectance = g.triangle_reflectance;
+    out.glazings = g.glazings;
+    out.triangle_glazing = g.triangle_glazing;
     std::unordered_map<std::uint64_t, std::uint32_t> index;
     std::vector<double> distinct;  // reflectance values, by id
     std::unordered_map<double, std::uint32_t> rho_id;
@@ -287,9 +338,37 @@ class PrtScene {
     return out;
   }
 
+  static std::vector<float> to_floats(const std::vector<double>& values) {
+    return std::vector<float>(values.begin(), values.end());
+  }
+
+  // The back side of every vertex: normal −n, moved by the ray offset ε toward the centroids of its opaque
+  // triangles in the tangent plane (as compute_transfer moves the vertices' own origins: a vertex on the
+  // corner of a zero-thickness wall then starts inside the corner, not on the other wall's plane).
+  static std::vector<dl::SamplePoint> back_side_points(const dl::RayScene& scene) {
+    const dl::SceneGeometry& g = scene.geometry();
+    const std::size_t nv = g.positions.size();
+    std::vector<dl::Vec3> toward(nv, dl::Vec3(0.0));
+    for (std::size_t t = 0; t < g.triangles.size(); ++t) {
+      if (g.is_glazing(t)) continue;
+      const auto& tri = g.triangles[t];
+      const dl::Vec3 c = (g.positions[tri[0]] + g.positions[tri[1]] + g.positions[tri[2]]) / 3.0;
+      for (std::uint32_t v : tri) toward[v] += c - g.positions[v];
+    }
+    std::vector<dl::SamplePoint> out(nv);
+    for (std::size_t v = 0; v < nv; ++v) {
+      const dl::Vec3 n = glm::normalize(g.normals[v]);
+      dl::Vec3 tangent = toward[v] - glm::dot(toward[v], n) * n;
+      const double len = glm::length(tangent);
+      tangent = len > 0.0 ? tangent / len : dl::Vec3(0.0);
+      out[v] = {g.positions[v] + scene.ray_epsilon_m() * tangent, -n};
+    }
+    return out;
+  }
+
   PrtSceneOptions m_options;
   std::unique_ptr<dl::RayScene> m_scene;
-  std::vector<dl::SamplePoint> m_points;
+  std::vector<dl::SamplePoint> m_points, m_back_points;
   std::unique_ptr<dl::SunBounceGather> m_bounce;
 };
 

@@ -65,6 +65,37 @@ void Glazing::validate() const {
                           (model == GlazingModel::Fresnel ? " of index " + format_value(refractive_index) : std::string()));
 }
 
+namespace {
+
+// The Fresnel pane at c = |cos θ| ∈ (0, 1]: both interfaces air–glass–air of index n, single-pass internal
+// transmittance a at normal incidence, each polarisation separately then averaged [Born & Wolf 1999, §1.5.3
+// (Fresnel), §7.6 (the multiply reflected plate)]. With the interface reflectance r and the internal
+// transmittance a_t = a^(1/cos θ_t) along the refracted path:
+//   τ = (1 − r)² a_t / (1 − r² a_t²),   R = r + (1 − r)² r a_t² / (1 − r² a_t²)   (sums of the internal series).
+struct PlateOptics {
+  double transmittance, reflectance;
+};
+
+PlateOptics fresnel_plate(double c, double n, double a) {
+  // Snell: sin θ_t = sin θ / n; both interfaces have the same reflectances (air–glass–air).
+  const double sin_t2 = (1.0 - c * c) / (n * n);
+  const double ct = std::sqrt(std::max(0.0, 1.0 - sin_t2));
+  const double rs = std::pow((c - n * ct) / (c + n * ct), 2.0);
+  const double rp = std::pow((ct - n * c) / (ct + n * c), 2.0);
+  const double at = std::pow(a, 1.0 / ct);  // path length through the pane ∝ 1/cos θ_t
+  auto tau = [&](double r) { return (1.0 - r) * (1.0 - r) * at / (1.0 - r * r * at * at); };
+  auto rho = [&](double r) { return r + (1.0 - r) * (1.0 - r) * r * at * at / (1.0 - r * r * at * at); };
+  return {std::clamp(0.5 * (tau(rs) + tau(rp)), 0.0, 1.0), std::clamp(0.5 * (rho(rs) + rho(rp)), 0.0, 1.0)};
+}
+
+// The Fresnel pane of this index whose normal-incidence transmittance is τ_n (limited to the lossless one).
+double internal_transmittance_of(const Glazing& g) {
+  const double n = g.refractive_index;
+  return fresnel_internal_transmittance(std::min(g.normal_transmittance, fresnel_max_transmittance(n)), n);
+}
+
+}  // namespace
+
 double Glazing::transmittance(double c) const {
   c = std::clamp(std::isnan(c) ? 0.0 : c, 0.0, 1.0);
   switch (model) {
@@ -73,17 +104,15 @@ double Glazing::transmittance(double c) const {
       return std::clamp(normal_transmittance * std::max(tregenza_sharples(c), 0.0) / tregenza_sharples(1.0), 0.0, 1.0);
     case GlazingModel::Fresnel: break;
   }
-  const double n = refractive_index;
-  const double a = fresnel_internal_transmittance(std::min(normal_transmittance, fresnel_max_transmittance(n)), n);
   if (c <= 0.0) return 0.0;
-  // Snell: sin θ_t = sin θ / n; both interfaces have the same reflectances (air–glass–air).
-  const double sin_t2 = (1.0 - c * c) / (n * n);
-  const double ct = std::sqrt(std::max(0.0, 1.0 - sin_t2));
-  const double rs = std::pow((c - n * ct) / (c + n * ct), 2.0);
-  const double rp = std::pow((ct - n * c) / (ct + n * c), 2.0);
-  const double at = std::pow(a, 1.0 / ct);  // path length through the pane ∝ 1/cos θ_t
-  auto plate = [&](double r) { return (1.0 - r) * (1.0 - r) * at / (1.0 - r * r * at * at); };
-  return std::clamp(0.5 * (plate(rs) + plate(rp)), 0.0, 1.0);
+  return fresnel_plate(c, refractive_index, internal_transmittance_of(*this)).transmittance;
+}
+
+double Glazing::reflectance(double c) const {
+  c = std::clamp(std::isnan(c) ? 0.0 : c, 0.0, 1.0);
+  if (model == GlazingModel::Neutral) return 0.0;
+  if (c <= 0.0) return 1.0;  // grazing: total reflection of the interfaces (r_s = r_p = 1)
+  return fresnel_plate(c, refractive_index, internal_transmittance_of(*this)).reflectance;
 }
 
 double Glazing::diffuse_transmittance() const {

@@ -17,6 +17,7 @@
 #include <gtest/gtest.h>
 
 #include "apps/image_io.hpp"
+#include "daylight/glazing.hpp"
 #include "daylight/sky.hpp"
 
 #include "../support/cli_runner.hpp"
@@ -88,6 +89,43 @@ TEST(RenderCli, OpenGroundReadsAnalyticLuminance) {
   // 4 bands of SH for a CIE 12 sky on an open plane: the truncation error of Dv is ~1 % (sky accuracy
   // table); the sun term is exact. 2 % of the total bounds both.
   EXPECT_NEAR(img.Y->at(16, 16), expected, 0.02 * expected);
+}
+
+// The side-lit room (references/scenes) with a clear pane (MTL: Tf 0.88, d 0, Ni 1.52 → glass, the Fresnel model)
+// in its opening, seen from inside through the window's centre (odd image: the centre pixel looks along the
+// camera's axis d): L = τ(c)·L_sky(d) + R(c)·L_sky(r), c = |d·n| with the pane's normal n = +y and r the
+// mirror direction — the analytic sky, as the renderer draws it (dl::Sky; GPU float ≤ 1e-4).
+TEST(RenderCli, GlazedWindowShowsTheSkyAttenuatedByThePane) {
+  const fs::path dir = temp_dir() / "glazed";
+  fs::create_directories(dir);
+  const std::string refs = std::string(DAYLIGHT_REFERENCES_DIR) + "/scenes/";
+  std::ofstream(dir / "room.mtl") << cli_test::slurp(refs + "sidelit_room.mtl")
+                                  << "newmtl glazing\nKd 0 0 0\nTf 0.88 0.88 0.88\nd 0\nNi 1.52\n";
+  std::string obj = cli_test::slurp(refs + "sidelit_room.obj");
+  obj.replace(obj.find("mtllib sidelit_room.mtl"), 23, "mtllib room.mtl");
+  std::ofstream(dir / "room.obj") << obj << "o pane\nv 1 0 0.9\nv 3 0 0.9\nv 3 0 2.4\nv 1 0 2.4\nusemtl glazing\nf -4 -3 -2 -1\n";
+  const fs::path exr = dir / "window.exr";
+  const Result r = run("render " + (dir / "room.obj").string() + " --up z --sun-altitude 40 --sun-azimuth 180 "
+                       "--sky cie:12 --zenith-luminance 5000 --rays 16 --bounces 1 --max-edge 1.5 --sun-bounce-rays 0 "
+                       "--camera-position 2,4,1.6 --camera-target 2,0,1.9 --fov 20 --width 33 --height 33 --quiet "
+                       "--exr " + exr.string());
+  SKIP_WITHOUT_GL(r);
+  ASSERT_EQ(r.status, 0) << r.err;
+  dl::SkySpec spec;
+  spec.model = dl::SkyModelKind::CieGeneral;
+  spec.cie_type = 12;
+  spec.zenith_model = dl::ZenithLuminanceModel::User;
+  spec.zenith_luminance_cd_m2 = 5000.0;
+  const dl::Sky sky(spec, {dl::deg_to_rad(40.0), dl::deg_to_rad(180.0)});
+  const dl::Vec3 d = glm::normalize(dl::Vec3{0.0, -4.0, 0.3});
+  const dl::Vec3 mirror{d.x, -d.y, d.z};
+  const dl::Glazing pane{dl::GlazingModel::Fresnel, 0.88, 1.52};
+  const double c = std::abs(d.y);
+  const double expected = pane.transmittance(c) * sky.luminance_cd_m2(d) + pane.reflectance(c) * sky.luminance_cd_m2(mirror);
+  const apps::ExrImage img = apps::read_exr(exr);
+  ASSERT_TRUE(img.Y.has_value());
+  EXPECT_NEAR(img.Y->at(16, 16), expected, 1e-3 * expected);
+  EXPECT_LT(img.Y->at(16, 16), 0.97 * sky.luminance_cd_m2(d));  // not the open sky
 }
 
 TEST(RenderCli, BadInputExitsTwoNamingTheOption) {

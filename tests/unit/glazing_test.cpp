@@ -31,7 +31,48 @@ double pane(double theta, double n, double a) {
   return 0.5 * (plate_series(rs, at) + plate_series(rp, at));
 }
 
+// The reflected series r + Σ_k (1 − r)² r^(2k+1) a^(2k+2) for one polarisation [Born & Wolf 1999, §7.6].
+double plate_reflection_series(double r, double a) {
+  double sum = r, term = (1.0 - r) * (1.0 - r) * r * a * a;
+  for (int k = 0; k < 200; ++k, term *= r * r * a * a) sum += term;
+  return sum;
+}
+
+double pane_reflectance(double theta, double n, double a) {
+  const double tt = std::asin(std::sin(theta) / n);
+  const double rs = std::pow(std::sin(theta - tt) / std::sin(theta + tt), 2);
+  const double rp = std::pow(std::tan(theta - tt) / std::tan(theta + tt), 2);
+  const double at = std::pow(a, 1.0 / std::cos(tt));
+  return 0.5 * (plate_reflection_series(rs, at) + plate_reflection_series(rp, at));
+}
+
 }  // namespace
+
+TEST(Glazing, ReflectanceIsThePlatesReflectedSeries) {
+  for (double tau_n : {0.88, 0.6}) {
+    const dl::Glazing g{dl::GlazingModel::Fresnel, tau_n, 1.52};
+    const double a = dl::fresnel_internal_transmittance(tau_n, 1.52);
+    for (double deg : {10.0, 30.0, 45.0, 60.0, 75.0, 85.0, 89.0})
+      EXPECT_NEAR(g.reflectance(std::cos(deg * kPi / 180.0)), pane_reflectance(deg * kPi / 180.0, 1.52, a), 1e-12)
+          << tau_n << " " << deg;
+    // Normal incidence: r = ((n − 1)/(n + 1))², R = r + (1 − r)² r a² / (1 − r² a²).
+    const double r = std::pow(0.52 / 2.52, 2);
+    EXPECT_NEAR(g.reflectance(1.0), r + (1.0 - r) * (1.0 - r) * r * a * a / (1.0 - r * r * a * a), kClosedFormTol);
+    EXPECT_EQ(g.reflectance(0.0), 1.0);
+  }
+  // Lossless pane: nothing is absorbed, R + τ = 1 at every angle.
+  const dl::Glazing clear{dl::GlazingModel::Fresnel, dl::fresnel_max_transmittance(1.52), 1.52};
+  for (double c : {1.0, 0.8, 0.5, 0.2, 0.05}) EXPECT_NEAR(clear.reflectance(c) + clear.transmittance(c), 1.0, 1e-12) << c;
+  EXPECT_NEAR(clear.reflectance(1.0), 0.0816, 1e-4);
+  // Tregenza–Sharples reflects as the Fresnel pane of its τ_n; a neutral filter not at all.
+  const dl::Glazing ts{dl::GlazingModel::TregenzaSharples, 0.8788, 1.52};
+  EXPECT_NEAR(ts.reflectance(0.7), (dl::Glazing{dl::GlazingModel::Fresnel, 0.8788, 1.52}).reflectance(0.7), 1e-15);
+  EXPECT_EQ((dl::Glazing{dl::GlazingModel::Neutral, 0.5, 1.52}).reflectance(0.7), 0.0);
+  for (double c : {-1.0, 2.0, std::nan("")}) {
+    const double rr = (dl::Glazing{dl::GlazingModel::Fresnel, 0.88, 1.52}).reflectance(c);
+    EXPECT_TRUE(std::isfinite(rr) && rr >= 0.0 && rr <= 1.0) << c;
+  }
+}
 
 TEST(Glazing, FresnelPaneMatchesTheFresnelEquationsAndThePlateSeries) {
   for (double tau_n : {0.88, 0.6, 0.3}) {

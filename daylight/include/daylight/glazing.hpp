@@ -37,6 +37,12 @@ struct Glazing {
   /// τ(c) ∈ [0, 1] for c = |cos θ| (clamped into [0, 1]); τ(1) = τ_n, τ(0) = 0 for the Fresnel and
   /// Tregenza–Sharples panes (grazing light is reflected). Finite for every finite c.
   double transmittance(double abs_cos_incidence) const;
+  /// Specular reflectance R(c) ∈ [0, 1] of the pane (either side; the reflection the renderer draws, not
+  /// carried by the ray paths): Fresnel and Tregenza–Sharples panes reflect as the Fresnel pane of index n
+  /// with τ_n (τ_n limited to fresnel_max_transmittance(n)): R(1) = 0.079 for n = 1.52, τ_n = 0.88 (0.082 lossless),
+  /// R(0) = 1.
+  /// A Neutral filter reflects nothing (R = 0). For a lossless Fresnel pane R + τ = 1 at every angle.
+  double reflectance(double abs_cos_incidence) const;
   /// Hemispherical (diffuse) transmittance 2∫₀¹ τ(c) c dc — the pane's transmittance of a uniform sky.
   double diffuse_transmittance() const;
 };

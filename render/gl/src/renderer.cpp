@@ -21,10 +21,13 @@ namespace {
 // Buffer bindings (std430 SSBOs) and the per-frame uniform block.
 enum Binding : GLuint {
   kPositions = 0, kNormals = 1, kReflectance = 2, kTransfer = 3, kGround = 4, kVisibility = 5, kBounce = 6,
-  kSkySh = 7
+  kSkySh = 7, kBackTransfer = 8, kBackGround = 9, kBackVisibility = 10, kBackBounce = 11, kPaneOptics = 12,
+  kTrianglePane = 13, kBindingCount = 14
 };
 enum FlagBits : int {
-  kFlagGround = 1, kFlagBounce = 2, kFlagSkyTerm = 4, kFlagSunTerm = 8, kFlagDrawSky = 16, kFlagSunDisc = 32
+  kFlagGround = 1, kFlagBounce = 2, kFlagSkyTerm = 4, kFlagSunTerm = 8, kFlagDrawSky = 16, kFlagSunDisc = 32,
+  kFlagBackTransfer = 64, kFlagBackVisibility = 128, kFlagBackBounce = 256, kFlagSunTau = 512,
+  kFlagPaneReflection = 1024, kFlagBackGround = 2048
 };
 
 // std140 layout of `Frame` (all vec4/mat4: no padding surprises). 320 bytes.
@@ -68,6 +71,10 @@ layout(std430, binding = 4) readonly buffer Ground { float b_ground[]; };
 layout(std430, binding = 5) readonly buffer Visibility { float b_vis[]; };
 layout(std430, binding = 6) readonly buffer Bounce { float b_bounce[]; };
 layout(std430, binding = 7) readonly buffer SkySh { float b_sky_sh[]; };
+layout(std430, binding = 8) readonly buffer BackTransfer { float b_back_transfer[]; };
+layout(std430, binding = 9) readonly buffer BackGround { float b_back_ground[]; };
+layout(std430, binding = 10) readonly buffer BackVisibility { float b_back_vis[]; };
+layout(std430, binding = 11) readonly buffer BackBounce { float b_back_bounce[]; };
 vec3 vertex_position(uint v) { return vec3(b_pos[3u * v], b_pos[3u * v + 1u], b_pos[3u * v + 2u]); }
 vec3 vertex_normal(uint v) { return vec3(b_nrm[3u * v], b_nrm[3u * v + 1u], b_nrm[3u * v + 2u]); }
 )GLSL";
@@ -83,6 +90,9 @@ out vec3 v_albedo;
 out float v_sky;     // Σ L_i T_i + L_g T_g  (cd/m², before ρ)
 out float v_vis;
 out float v_bounce;
+out float v_sky_back;  // the same of the back side (SceneBuffers::back_*; the front's without them)
+out float v_vis_back;
+out float v_bounce_back;
 void main() {
   uint v = uint(gl_VertexID);
   vec3 p = vertex_position(v);
@@ -99,6 +109,17 @@ void main() {
   v_sky = sky;
   v_vis = u_flags.z == 2 ? b_vis[v] : 1.0;
   v_bounce = (u_flags.w & 2) != 0 ? b_bounce[v] : 0.0;
+  v_sky_back = sky;
+  if ((u_flags.w & 4) != 0 && (u_flags.w & 64) != 0) {
+    uint n = uint(u_flags.x);
+    uint base = v * n;
+    float back = 0.0;
+    for (uint i = 0u; i < n; ++i) back += b_sky_sh[i] * b_back_transfer[base + i];
+    if ((u_flags.w & 2048) != 0) back += u_light.x * b_back_ground[v];
+    v_sky_back = back;
+  }
+  v_vis_back = u_flags.z == 2 && (u_flags.w & 128) != 0 ? b_back_vis[v] : v_vis;
+  v_bounce_back = (u_flags.w & 2) != 0 && (u_flags.w & 256) != 0 ? b_back_bounce[v] : v_bounce;
   gl_Position = u_view_proj * vec4(p, 1.0);
 }
 )GLSL";
@@ -110,14 +131,19 @@ std::string scene_fragment_source() {
   s += kFrameBlockGlsl;
   s += R"GLSL(
 layout(binding = 0) uniform sampler2DShadow u_shadow_map;
+layout(binding = 1) uniform sampler2D u_sun_tau;
 in vec3 v_world;
 in vec3 v_normal;
 in vec3 v_albedo;
 in float v_sky;
 in float v_vis;
 in float v_bounce;
+in float v_sky_back;
+in float v_vis_back;
+in float v_bounce_back;
 layout(location = 0) out vec4 o_hdr;
 const float kInvPi = 0.31830988618379067;
+// Shadow-map PCF times the panes' τ(θ_sun) between the receiver and the sun (bilinear at the kernel's centre).
 float shadow_map_visibility(vec3 n) {
   vec3 p = v_world + n * u_light.w;  // normal offset against acne
   vec4 lp = u_light_view_proj * vec4(p, 1.0);
@@ -128,12 +154,24 @@ float shadow_map_visibility(vec3 n) {
   float sum = 0.0;
   for (int dy = -r; dy <= r; ++dy)
     for (int dx = -r; dx <= r; ++dx) sum += texture(u_shadow_map, vec3(q.xy + vec2(dx, dy) * texel, q.z));
-  return sum / float((2 * r + 1) * (2 * r + 1));
+  float vis = sum / float((2 * r + 1) * (2 * r + 1));
+  if ((u_flags.w & 512) != 0) vis *= texture(u_sun_tau, q.xy).r;
+  return vis;
 }
 void main() {
   vec3 n = normalize(v_normal);
+  float sky = v_sky, vertex_vis = v_vis, bounce = v_bounce;
+  // Seen from the back: the camera and n on opposite sides of the triangle's plane (g, from the
+  // derivatives of the position; its sign does not matter).
+  vec3 g = cross(dFdx(v_world), dFdy(v_world));
+  if (dot(n, g) * dot(g, u_camera_pos.xyz - v_world) < 0.0) {
+    n = -n;
+    sky = v_sky_back;
+    vertex_vis = v_vis_back;
+    bounce = v_bounce_back;
+  }
   // Irradiance-like quantity per unit ρ: sky part (already Σ L_i T_i, i.e. E/π) + sun parts / π.
-  float e_over_pi = v_sky;
+  float e_over_pi = sky;
   float e_vn = u_sun.w;
   if (e_vn > 0.0) {
     vec3 s = u_sun.xyz;
@@ -141,10 +179,10 @@ void main() {
     if ((u_flags.w & 8) != 0 && cos_i > 0.0) {
       float vis = 1.0;
       if (u_flags.z == 1) vis = shadow_map_visibility(n);
-      else if (u_flags.z == 2) vis = clamp(v_vis, 0.0, 1.0);
+      else if (u_flags.z == 2) vis = clamp(vertex_vis, 0.0, 1.0);
       e_over_pi += kInvPi * e_vn * cos_i * vis;
     }
-    if ((u_flags.w & 2) != 0) e_over_pi += kInvPi * e_vn * v_bounce;
+    if ((u_flags.w & 2) != 0) e_over_pi += kInvPi * e_vn * bounce;
   }
   vec3 rgb = v_albedo * e_over_pi;
   float y = u_flags.y == 3 ? dot(rgb, vec3(0.2126, 0.7152, 0.0722)) : rgb.r;
@@ -154,12 +192,84 @@ void main() {
   return s;
 }
 
-std::string shadow_vertex_source() {
+// Positions only, through `matrix` (u_light_view_proj: shadow and sun-transmittance passes; u_view_proj: panes).
+std::string position_vertex_source(std::string_view matrix) {
   std::string s = "#version 450 core\n";
   s += kFrameBlockGlsl;
   s += kVertexBuffersGlsl;
+  s += "out vec3 v_world;\nvoid main() {\n  v_world = vertex_position(uint(gl_VertexID));\n  gl_Position = ";
+  s += matrix;
+  s += " * vec4(v_world, 1.0);\n}\n";
+  return s;
+}
+
+// The panes' optics: per pane kPaneTableNodes nodes of (τ, R) uniform in √c, c = |cos θ|, linear between them
+// (pane_optics_at is the same on the CPU); gl_PrimitiveID counts the triangles of the pane draw.
+std::string pane_glsl() {
+  std::string s = "const int kPaneNodes = " + std::to_string(kPaneTableNodes) + ";\n";
   s += R"GLSL(
-void main() { gl_Position = u_light_view_proj * vec4(vertex_position(uint(gl_VertexID)), 1.0); }
+layout(std430, binding = 12) readonly buffer PaneOptics { float b_pane_optics[]; };
+layout(std430, binding = 13) readonly buffer TrianglePane { int b_triangle_pane[]; };
+in vec3 v_world;
+vec2 pane_optics(float c) {
+  float x = sqrt(clamp(c, 0.0, 1.0)) * float(kPaneNodes - 1);
+  int j = min(int(x), kPaneNodes - 2);
+  float f = x - float(j);
+  int base = 2 * (b_triangle_pane[gl_PrimitiveID] * kPaneNodes + j);
+  return mix(vec2(b_pane_optics[base], b_pane_optics[base + 1]), vec2(b_pane_optics[base + 2], b_pane_optics[base + 3]), f);
+}
+// The pane's geometric unit normal (either orientation: τ and R depend on |cos θ| only).
+vec3 pane_normal() {
+  vec3 g = cross(dFdx(v_world), dFdy(v_world));
+  float len = length(g);
+  return len > 0.0 ? g / len : vec3(0.0, 0.0, 1.0);
+}
+)GLSL";
+  return s;
+}
+
+// Background luminance of direction `dir` (cd/m²): the analytic sky and the sun's disc, as flags say.
+constexpr std::string_view kBackgroundGlsl = R"GLSL(
+float background_luminance(vec3 dir) {
+  float y = daylight_sky_luminance(dir, int(u_sky_grad.w), u_sky_grad, u_sky_ind, u_sky_sun);
+  if ((u_flags.w & 32) != 0 && u_sun.w > 0.0 && dot(dir, u_sun.xyz) >= u_light.y) y += u_light.z;
+  return y;
+}
+)GLSL";
+
+// Panes over the opaque image: dst = src0 + src1 · dst (dual-source blending), src1 = τ(θ) at the view
+// angle, src0 = R(θ) × the background in the mirror direction.
+std::string pane_fragment_source() {
+  std::string s = "#version 450 core\n";
+  s += kFrameBlockGlsl;
+  s += sky_shader_glsl();
+  s += kBackgroundGlsl;
+  s += pane_glsl();
+  s += R"GLSL(
+layout(location = 0, index = 0) out vec4 o_add;
+layout(location = 0, index = 1) out vec4 o_factor;
+void main() {
+  vec3 d = normalize(v_world - u_camera_pos.xyz);
+  vec3 g = pane_normal();
+  vec2 optics = pane_optics(abs(dot(d, g)));
+  float y = 0.0;
+  if ((u_flags.w & 1024) != 0 && optics.y > 0.0) y = optics.y * background_luminance(reflect(d, g));
+  o_add = vec4(vec3(y), y);
+  o_factor = vec4(optics.x);
+}
+)GLSL";
+  return s;
+}
+
+// Sun-transmittance map: multiplicative blending of τ(θ_sun) over the panes nearer the sun than the first
+// opaque surface (depth test against the shadow map's depth).
+std::string pane_sun_fragment_source() {
+  std::string s = "#version 450 core\n";
+  s += kFrameBlockGlsl;
+  s += pane_glsl();
+  s += R"GLSL(
+layout(location = 0) out vec4 o_tau;
+void main() { o_tau = vec4(pane_optics(abs(dot(pane_normal(), u_sun.xyz))).x); }
 )GLSL";
   return s;
 }
@@ -172,6 +282,7 @@ std::string sky_fragment_source() {
   std::string s = "#version 450 core\n";
   s += kFrameBlockGlsl;
   s += sky_shader_glsl();
+  s += kBackgroundGlsl;
   s += R"GLSL(
 in vec2 v_ndc;
 layout(location = 0) out vec4 o_hdr;
@@ -179,11 +290,7 @@ void main() {
   vec4 a = u_inv_view_proj * vec4(v_ndc, -1.0, 1.0);
   vec4 b = u_inv_view_proj * vec4(v_ndc, 1.0, 1.0);
   vec3 dir = normalize(b.xyz / b.w - a.xyz / a.w);
-  float y = 0.0;
-  if ((u_flags.w & 16) != 0) {
-    y = daylight_sky_luminance(dir, int(u_sky_grad.w), u_sky_grad, u_sky_ind, u_sky_sun);
-    if ((u_flags.w & 32) != 0 && u_sun.w > 0.0 && dot(dir, u_sun.xyz) >= u_light.y) y += u_light.z;
-  }
+  float y = (u_flags.w & 16) != 0 ? background_luminance(dir) : 0.0;
   o_hdr = vec4(vec3(y), y);
 }
 )GLSL";
@@ -301,6 +408,28 @@ Camera frame_bounds(const Bounds& bounds, double aspect, double vertical_fov_rad
   return c;
 }
 
+std::vector<float> pane_optics_table(const dl::Glazing& pane) {
+  std::vector<float> table(2 * static_cast<std::size_t>(kPaneTableNodes));
+  for (int j = 0; j < kPaneTableNodes; ++j) {
+    const double u = static_cast<double>(j) / (kPaneTableNodes - 1);
+    const double c = u * u;
+    table[2 * static_cast<std::size_t>(j)] = static_cast<float>(pane.transmittance(c));
+    table[2 * static_cast<std::size_t>(j) + 1] = static_cast<float>(pane.reflectance(c));
+  }
+  return table;
+}
+
+double pane_optics_at(std::span<const float> table, double abs_cos_incidence, int component) {
+  if (table.size() != 2 * static_cast<std::size_t>(kPaneTableNodes) || (component != 0 && component != 1))
+    throw dl::InvalidArgument("pane optics table: expected 2 × " + std::to_string(kPaneTableNodes) +
+                              " values and component 0 (τ) or 1 (R)");
+  const double x = std::sqrt(std::clamp(std::isnan(abs_cos_incidence) ? 0.0 : abs_cos_incidence, 0.0, 1.0)) * (kPaneTableNodes - 1);
+  const int j = std::min(static_cast<int>(x), kPaneTableNodes - 2);
+  const double f = x - j;
+  const auto at = [&](int node) { return static_cast<double>(table[2 * static_cast<std::size_t>(node) + static_cast<std::size_t>(component)]); };
+  return (1.0 - f) * at(j) + f * at(j + 1);
+}
+
 ToneShader linear_tone_shader(double white_cd_m2) {
   dl::require_in_range("white luminance", white_cd_m2, 1e-9, 1e12, "cd/m2");
   ToneShader t;
@@ -340,7 +469,7 @@ Renderer::Renderer(Context& context, int width, int height) : m_context(context)
   m_height = height;
   const Functions& gl = m_gl;
   m_scene_program = compile_program(gl, scene_vertex_source(), scene_fragment_source());
-  m_shadow_program = compile_program(gl, shadow_vertex_source(), kShadowFragment);
+  m_shadow_program = compile_program(gl, position_vertex_source("u_light_view_proj"), kShadowFragment);
   m_sky_program = compile_program(gl, sky_vertex_source(), sky_fragment_source());
   gl.CreateVertexArrays(1, &m_vao);
   gl.CreateBuffers(1, &m_dummy_buffer);
@@ -348,8 +477,8 @@ Renderer::Renderer(Context& context, int width, int height) : m_context(context)
   gl.NamedBufferStorage(m_dummy_buffer, sizeof zeros, zeros, 0);
   gl.CreateBuffers(1, &m_frame_ubo);
   gl.NamedBufferStorage(m_frame_ubo, sizeof(FrameBlock), nullptr, GL_DYNAMIC_STORAGE_BIT);
-  gl.CreateBuffers(1, &m_sky_sh_buffer);
-  gl.NamedBufferStorage(m_sky_sh_buffer, sizeof(float) * dl::sh::kMaxBands * dl::sh::kMaxBands, nullptr,
+  gl.CreateBuffers(1, &m_buffers[kSkySh]);
+  gl.NamedBufferStorage(m_buffers[kSkySh], sizeof(float) * dl::sh::kMaxBands * dl::sh::kMaxBands, nullptr,
                         GL_DYNAMIC_STORAGE_BIT);
   gl.CreateQueries(GL_TIMESTAMP, 2, m_queries.data());
   create_targets();
@@ -361,19 +490,20 @@ Renderer::~Renderer() {
   gl.DeleteProgram(m_scene_program);
   gl.DeleteProgram(m_shadow_program);
   gl.DeleteProgram(m_sky_program);
+  if (m_pane_program) gl.DeleteProgram(m_pane_program);
+  if (m_pane_sun_program) gl.DeleteProgram(m_pane_sun_program);
   for (const auto& [source, program] : m_tone_programs) gl.DeleteProgram(program);
   gl.DeleteVertexArrays(1, &m_vao);
-  for (unsigned b : m_vertex_buffers)
+  for (unsigned b : m_buffers)
     if (b) gl.DeleteBuffers(1, &b);
   if (m_index_buffer) gl.DeleteBuffers(1, &m_index_buffer);
   gl.DeleteBuffers(1, &m_dummy_buffer);
   gl.DeleteBuffers(1, &m_frame_ubo);
-  gl.DeleteBuffers(1, &m_sky_sh_buffer);
   gl.DeleteQueries(2, m_queries.data());
-  const unsigned fbos[3] = {m_hdr_fbo, m_ldr_fbo, m_shadow_fbo};
+  const unsigned fbos[4] = {m_hdr_fbo, m_ldr_fbo, m_shadow_fbo, m_sun_tau_fbo};
   for (unsigned f : fbos)
     if (f) gl.DeleteFramebuffers(1, &f);
-  const unsigned textures[4] = {m_hdr_color, m_hdr_depth, m_ldr_color, m_shadow_depth};
+  const unsigned textures[5] = {m_hdr_color, m_hdr_depth, m_ldr_color, m_shadow_depth, m_sun_tau};
   for (unsigned t : textures)
     if (t) gl.DeleteTextures(1, &t);
 }
@@ -437,12 +567,25 @@ void Renderer::set_scene(const SceneBuffers& scene) {
   if (!scene.ground_transfer.empty()) require_size("ground transfer", scene.ground_transfer.size(), 1);
   if (!scene.sun_visibility.empty()) require_size("sun visibility", scene.sun_visibility.size(), 1);
   if (!scene.sun_bounce.empty()) require_size("sun bounce", scene.sun_bounce.size(), 1);
+  if (!scene.back_transfer.empty()) require_size("back transfer", scene.back_transfer.size(), k);
+  if (!scene.back_ground_transfer.empty()) require_size("back ground transfer", scene.back_ground_transfer.size(), 1);
+  if (!scene.back_sun_visibility.empty()) require_size("back sun visibility", scene.back_sun_visibility.size(), 1);
+  if (!scene.back_sun_bounce.empty()) require_size("back sun bounce", scene.back_sun_bounce.size(), 1);
   if (scene.indices.size() % 3 != 0)
     throw dl::InvalidArgument("scene indices: " + std::to_string(scene.indices.size()) + " is not 3 per triangle");
   for (std::uint32_t i : scene.indices)
     if (i >= nv)
       throw dl::InvalidArgument("scene index " + std::to_string(i) + " is out of range [0, " +
                                 std::to_string(nv - 1) + "]");
+  const std::size_t triangles = scene.indices.size() / 3;
+  if (!scene.triangle_pane.empty() && scene.triangle_pane.size() != triangles)
+    throw dl::InvalidArgument("scene triangle panes: " + std::to_string(scene.triangle_pane.size()) +
+                              " values, expected none or 1 per triangle × " + std::to_string(triangles));
+  for (std::int32_t p : scene.triangle_pane)
+    if (p < -1 || p >= static_cast<std::int64_t>(scene.panes.size()))
+      throw dl::InvalidArgument("scene triangle pane " + std::to_string(p) + " is out of range [-1, " +
+                                std::to_string(static_cast<long long>(scene.panes.size()) - 1) + "]");
+  for (const dl::Glazing& pane : scene.panes) pane.validate();
   GLint max_ssbo = 0;
   m_gl.GetIntegerv(GL_MAX_SHADER_STORAGE_BLOCK_SIZE, &max_ssbo);
   const double transfer_bytes = static_cast<double>(scene.transfer.size()) * sizeof(float);
@@ -450,6 +593,31 @@ void Renderer::set_scene(const SceneBuffers& scene) {
     throw dl::InvalidArgument("scene transfer: " + std::to_string(static_cast<long long>(transfer_bytes)) +
                               " bytes exceed this GL's shader storage block limit of " + std::to_string(max_ssbo) +
                               " bytes (use fewer bands or vertices)");
+
+  // Index buffer: the opaque triangles first, then the panes (drawn by their own passes); the panes'
+  // table index in that order (gl_PrimitiveID of the pane draw).
+  std::vector<std::uint32_t> ordered;
+  std::vector<std::int32_t> pane_of_triangle;
+  std::vector<float> optics;
+  std::span<const std::uint32_t> indices = scene.indices;
+  const bool any_pane =
+      std::any_of(scene.triangle_pane.begin(), scene.triangle_pane.end(), [](std::int32_t p) { return p >= 0; });
+  if (any_pane) {
+    ordered.reserve(scene.indices.size());
+    for (int pass = 0; pass < 2; ++pass)
+      for (std::size_t t = 0; t < triangles; ++t) {
+        const std::int32_t p = scene.triangle_pane[t];
+        if ((p >= 0) != (pass == 1)) continue;
+        ordered.insert(ordered.end(), scene.indices.begin() + static_cast<std::ptrdiff_t>(3 * t),
+                       scene.indices.begin() + static_cast<std::ptrdiff_t>(3 * t + 3));
+        if (pass == 1) pane_of_triangle.push_back(p);
+      }
+    indices = ordered;
+    for (const dl::Glazing& pane : scene.panes) {
+      const std::vector<float> table = pane_optics_table(pane);
+      optics.insert(optics.end(), table.begin(), table.end());
+    }
+  }
 
   const Functions& gl = m_gl;
   auto upload = [&gl](unsigned& buffer, const void* data, std::size_t bytes) {
@@ -459,55 +627,66 @@ void Renderer::set_scene(const SceneBuffers& scene) {
     gl.CreateBuffers(1, &buffer);
     gl.NamedBufferStorage(buffer, static_cast<GLsizeiptr>(bytes), data, GL_DYNAMIC_STORAGE_BIT);
   };
-  upload(m_vertex_buffers[kPositions], scene.positions.data(), scene.positions.size_bytes());
-  upload(m_vertex_buffers[kNormals], scene.normals.data(), scene.normals.size_bytes());
-  upload(m_vertex_buffers[kReflectance], scene.reflectance.data(), scene.reflectance.size_bytes());
-  upload(m_vertex_buffers[kTransfer], scene.transfer.data(), scene.transfer.size_bytes());
-  upload(m_vertex_buffers[kGround], scene.ground_transfer.data(), scene.ground_transfer.size_bytes());
-  upload(m_vertex_buffers[kVisibility], scene.sun_visibility.data(), scene.sun_visibility.size_bytes());
-  upload(m_vertex_buffers[kBounce], scene.sun_bounce.data(), scene.sun_bounce.size_bytes());
-  upload(m_index_buffer, scene.indices.data(), scene.indices.size_bytes());
+  auto upload_floats = [&](Binding b, std::span<const float> values) { upload(m_buffers[b], values.data(), values.size_bytes()); };
+  upload_floats(kPositions, scene.positions);
+  upload_floats(kNormals, scene.normals);
+  upload_floats(kReflectance, scene.reflectance);
+  upload_floats(kTransfer, scene.transfer);
+  upload_floats(kGround, scene.ground_transfer);
+  upload_floats(kVisibility, scene.sun_visibility);
+  upload_floats(kBounce, scene.sun_bounce);
+  upload_floats(kBackTransfer, scene.back_transfer);
+  upload_floats(kBackGround, scene.back_ground_transfer);
+  upload_floats(kBackVisibility, scene.back_sun_visibility);
+  upload_floats(kBackBounce, scene.back_sun_bounce);
+  upload_floats(kPaneOptics, optics);
+  upload(m_buffers[kTrianglePane], pane_of_triangle.data(), pane_of_triangle.size() * sizeof(std::int32_t));
+  upload(m_index_buffer, indices.data(), indices.size_bytes());
   gl.VertexArrayElementBuffer(m_vao, m_index_buffer);
+  if (any_pane && !m_pane_program) {  // compiled for the first glazed scene only
+    m_pane_program = compile_program(gl, position_vertex_source("u_view_proj"), pane_fragment_source());
+    m_pane_sun_program = compile_program(gl, position_vertex_source("u_light_view_proj"), pane_sun_fragment_source());
+  }
   m_bands = scene.bands;
   m_vertex_count = nv;
   m_index_count = scene.indices.size();
+  m_pane_index_count = 3 * pane_of_triangle.size();
   m_reflectance_components = scene.reflectance.size() == 3 * nv ? 3 : 1;
   m_has_ground = !scene.ground_transfer.empty();
   m_has_visibility = !scene.sun_visibility.empty();
   m_has_bounce = !scene.sun_bounce.empty();
+  m_has_back_transfer = !scene.back_transfer.empty();
+  m_has_back_ground = !scene.back_ground_transfer.empty();
+  m_has_back_visibility = !scene.back_sun_visibility.empty();
+  m_has_back_bounce = !scene.back_sun_bounce.empty();
   m_bounds = bounds_of(scene.positions);
   m_shadow_dirty = true;
   check_gl(gl, "set_scene");
 }
 
-void Renderer::update_sun_visibility(std::span<const float> visibility) {
-  if (visibility.size() != m_vertex_count)
-    throw dl::InvalidArgument("sun visibility: " + std::to_string(visibility.size()) + " values, expected " +
+void Renderer::update_vertex_array(const char* name, unsigned binding, std::span<const float> values, bool& has) {
+  if (values.size() != m_vertex_count)
+    throw dl::InvalidArgument(std::string(name) + ": " + std::to_string(values.size()) + " values, expected " +
                               std::to_string(m_vertex_count));
-  if (!m_has_visibility) {
-    m_gl.CreateBuffers(1, &m_vertex_buffers[kVisibility]);
-    m_gl.NamedBufferStorage(m_vertex_buffers[kVisibility], static_cast<GLsizeiptr>(visibility.size_bytes()),
-                            visibility.data(), GL_DYNAMIC_STORAGE_BIT);
-    m_has_visibility = true;
+  unsigned& buffer = m_buffers[binding];
+  if (!has) {
+    if (buffer) m_gl.DeleteBuffers(1, &buffer);
+    m_gl.CreateBuffers(1, &buffer);
+    m_gl.NamedBufferStorage(buffer, static_cast<GLsizeiptr>(values.size_bytes()), values.data(), GL_DYNAMIC_STORAGE_BIT);
+    has = true;
   } else {
-    m_gl.NamedBufferSubData(m_vertex_buffers[kVisibility], 0, static_cast<GLsizeiptr>(visibility.size_bytes()),
-                            visibility.data());
+    m_gl.NamedBufferSubData(buffer, 0, static_cast<GLsizeiptr>(values.size_bytes()), values.data());
   }
 }
 
-void Renderer::update_sun_bounce(std::span<const float> bounce) {
-  if (bounce.size() != m_vertex_count)
-    throw dl::InvalidArgument("sun bounce: " + std::to_string(bounce.size()) + " values, expected " +
-                              std::to_string(m_vertex_count));
-  if (!m_has_bounce) {
-    m_gl.CreateBuffers(1, &m_vertex_buffers[kBounce]);
-    m_gl.NamedBufferStorage(m_vertex_buffers[kBounce], static_cast<GLsizeiptr>(bounce.size_bytes()), bounce.data(),
-                            GL_DYNAMIC_STORAGE_BIT);
-    m_has_bounce = true;
-  } else {
-    m_gl.NamedBufferSubData(m_vertex_buffers[kBounce], 0, static_cast<GLsizeiptr>(bounce.size_bytes()),
-                            bounce.data());
-  }
+void Renderer::update_sun_visibility(std::span<const float> visibility, std::span<const float> back) {
+  update_vertex_array("sun visibility", kVisibility, visibility, m_has_visibility);
+  if (!back.empty()) update_vertex_array("back sun visibility", kBackVisibility, back, m_has_back_visibility);
+}
+
+void Renderer::update_sun_bounce(std::span<const float> bounce, std::span<const float> back) {
+  update_vertex_array("sun bounce", kBounce, bounce, m_has_bounce);
+  if (!back.empty()) update_vertex_array("back sun bounce", kBackBounce, back, m_has_back_bounce);
 }
 
 void Renderer::set_lighting(const Lighting& lighting) {
@@ -528,7 +707,7 @@ void Renderer::set_lighting(const Lighting& lighting) {
   if (glm::length(m_lighting.sun_direction - previous_sun) > 0.0) m_shadow_dirty = true;
   float coefficients[dl::sh::kMaxBands * dl::sh::kMaxBands];
   for (std::size_t i = 0; i < k; ++i) coefficients[i] = static_cast<float>(lighting.sky_coefficients[i]);
-  m_gl.NamedBufferSubData(m_sky_sh_buffer, 0, static_cast<GLsizeiptr>(k * sizeof(float)), coefficients);
+  m_gl.NamedBufferSubData(m_buffers[kSkySh], 0, static_cast<GLsizeiptr>(k * sizeof(float)), coefficients);
 }
 
 void Renderer::set_settings(const RenderSettings& settings) {
@@ -574,9 +753,12 @@ void Renderer::render_shadow_map() {
   to_floats(proj * view, m_light_view_proj.data());
   m_shadow_texel_m = 2.0 * r / size;
 
-  // The frame block must carry the light matrix for the shadow pass.
+  // The frame block must carry the light matrix (and, for the panes, the sun) for the shadow passes.
   m_gl.NamedBufferSubData(m_frame_ubo, offsetof(FrameBlock, light_view_proj), sizeof(float) * 16,
                           m_light_view_proj.data());
+  const float sun[4] = {static_cast<float>(s.x), static_cast<float>(s.y), static_cast<float>(s.z),
+                        static_cast<float>(m_lighting.sun_normal_illuminance_lx)};
+  m_gl.NamedBufferSubData(m_frame_ubo, offsetof(FrameBlock, sun), sizeof sun, sun);
   gl.BindFramebuffer(GL_FRAMEBUFFER, m_shadow_fbo);
   gl.Viewport(0, 0, size, size);
   gl.ClearDepthf(1.0f);
@@ -589,10 +771,59 @@ void Renderer::render_shadow_map() {
   gl.PolygonOffset(m_settings.slope_bias, m_settings.constant_bias);
   gl.UseProgram(m_shadow_program);
   gl.BindVertexArray(m_vao);
-  gl.DrawElements(GL_TRIANGLES, static_cast<GLsizei>(m_index_count), GL_UNSIGNED_INT, nullptr);
+  const std::size_t opaque_count = m_index_count - m_pane_index_count;
+  if (opaque_count > 0) gl.DrawElements(GL_TRIANGLES, static_cast<GLsizei>(opaque_count), GL_UNSIGNED_INT, nullptr);
   gl.Disable(GL_POLYGON_OFFSET_FILL);
+  if (m_pane_index_count > 0) render_sun_transmittance(size);
   m_shadow_sun = s;
   m_shadow_dirty = false;
+}
+
+// The sun-transmittance map (same texels as the shadow map): cleared to 1, each pane fragment nearer the sun
+// than the shadow map's first opaque surface multiplies its texel by τ(θ_sun) (GL_ZERO, GL_SRC_COLOR). So a
+// receiver that the shadow map finds lit (it is that first surface) reads the product of the τ of the panes
+// between it and the sun — several panes multiply, in any order. Limits: one value per texel (pane edges
+// are resolved to the shadow map's texels, bilinear between them); a receiver in the PCF penumbra reads τ at
+// the kernel's centre.
+void Renderer::render_sun_transmittance(int size) {
+  const Functions& gl = m_gl;
+  if (m_sun_tau_size != size) {
+    if (m_sun_tau_fbo) {
+      gl.DeleteFramebuffers(1, &m_sun_tau_fbo);
+      gl.DeleteTextures(1, &m_sun_tau);
+    }
+    gl.CreateTextures(GL_TEXTURE_2D, 1, &m_sun_tau);
+    gl.TextureStorage2D(m_sun_tau, 1, GL_R32F, size, size);
+    gl.TextureParameteri(m_sun_tau, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    gl.TextureParameteri(m_sun_tau, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    gl.TextureParameteri(m_sun_tau, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    gl.TextureParameteri(m_sun_tau, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    gl.CreateFramebuffers(1, &m_sun_tau_fbo);
+    gl.NamedFramebufferTexture(m_sun_tau_fbo, GL_COLOR_ATTACHMENT0, m_sun_tau, 0);
+    gl.NamedFramebufferTexture(m_sun_tau_fbo, GL_DEPTH_ATTACHMENT, m_shadow_depth, 0);
+    gl.NamedFramebufferDrawBuffer(m_sun_tau_fbo, GL_COLOR_ATTACHMENT0);
+    if (gl.CheckNamedFramebufferStatus(m_sun_tau_fbo, GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+      throw ContextError("sun-transmittance framebuffer (R32F + the shadow map's depth) is incomplete");
+    m_sun_tau_size = size;
+  }
+  const float one[4] = {1.0f, 1.0f, 1.0f, 1.0f};
+  gl.ClearNamedFramebufferfv(m_sun_tau_fbo, GL_COLOR, 0, one);
+  gl.BindFramebuffer(GL_FRAMEBUFFER, m_sun_tau_fbo);
+  gl.Enable(GL_DEPTH_TEST);
+  gl.DepthFunc(GL_LESS);
+  gl.DepthMask(GL_FALSE);
+  gl.Enable(GL_BLEND);
+  gl.BlendFunc(GL_ZERO, GL_SRC_COLOR);
+  gl.UseProgram(m_pane_sun_program);
+  draw_panes();
+  gl.Disable(GL_BLEND);
+  gl.DepthMask(GL_TRUE);
+}
+
+void Renderer::draw_panes() {
+  const std::size_t opaque_count = m_index_count - m_pane_index_count;
+  m_gl.DrawElements(GL_TRIANGLES, static_cast<GLsizei>(m_pane_index_count), GL_UNSIGNED_INT,
+                    reinterpret_cast<const void*>(opaque_count * sizeof(std::uint32_t)));
 }
 
 FrameTimes Renderer::render(const Camera& camera) {
@@ -614,9 +845,8 @@ FrameTimes Renderer::render(const Camera& camera) {
   gl.QueryCounter(m_queries[0], GL_TIMESTAMP);
 
   const std::size_t k = static_cast<std::size_t>(m_bands) * static_cast<std::size_t>(m_bands);
-  auto bind = [&](GLuint binding, unsigned buffer) { gl.BindBufferBase(GL_SHADER_STORAGE_BUFFER, binding, buffer ? buffer : m_dummy_buffer); };
-  for (GLuint b = 0; b < 7; ++b) bind(b, m_vertex_buffers[b]);
-  bind(kSkySh, m_sky_sh_buffer);
+  for (GLuint b = 0; b < kBindingCount; ++b)
+    gl.BindBufferBase(GL_SHADER_STORAGE_BUFFER, b, m_buffers[b] ? m_buffers[b] : m_dummy_buffer);
   gl.BindBufferBase(GL_UNIFORM_BUFFER, 0, m_frame_ubo);
 
   const bool sun_on = m_lighting.sun_normal_illuminance_lx > 0.0;
@@ -656,6 +886,12 @@ FrameTimes Renderer::render(const Camera& camera) {
   if (m_settings.sun_term) bits |= kFlagSunTerm;
   if (m_settings.draw_sky) bits |= kFlagDrawSky;
   if (m_settings.sun_disc) bits |= kFlagSunDisc;
+  if (m_has_back_transfer) bits |= kFlagBackTransfer;
+  if (m_has_back_ground) bits |= kFlagBackGround;
+  if (m_has_back_visibility) bits |= kFlagBackVisibility;
+  if (m_has_back_bounce) bits |= kFlagBackBounce;
+  if (m_pane_index_count > 0 && shadow_mode == 1 && m_sun_tau_size > 0) bits |= kFlagSunTau;
+  if (m_pane_index_count > 0 && m_settings.pane_reflection && m_settings.draw_sky) bits |= kFlagPaneReflection;
   f.flags[0] = static_cast<std::int32_t>(k);
   f.flags[1] = m_reflectance_components;
   f.flags[2] = shadow_mode;
@@ -691,14 +927,24 @@ FrameTimes Renderer::render(const Camera& camera) {
   gl.Disable(GL_CULL_FACE);
   gl.UseProgram(m_scene_program);
   gl.BindTextureUnit(0, m_shadow_depth);
+  if (bits & kFlagSunTau) gl.BindTextureUnit(1, m_sun_tau);
   gl.BindVertexArray(m_vao);
-  if (m_index_count > 0)
-    gl.DrawElements(GL_TRIANGLES, static_cast<GLsizei>(m_index_count), GL_UNSIGNED_INT, nullptr);
+  const std::size_t opaque_count = m_index_count - m_pane_index_count;
+  if (opaque_count > 0) gl.DrawElements(GL_TRIANGLES, static_cast<GLsizei>(opaque_count), GL_UNSIGNED_INT, nullptr);
   // Sky behind everything: a full-screen triangle at depth 1 where nothing was drawn.
   gl.DepthFunc(GL_LEQUAL);
   gl.DepthMask(GL_FALSE);
   gl.UseProgram(m_sky_program);
   gl.DrawArrays(GL_TRIANGLES, 0, 3);
+  // Panes over opaque surfaces and sky: in front of the opaque depth, not writing it; dst = add + τ·dst.
+  if (m_pane_index_count > 0) {
+    gl.DepthFunc(GL_LESS);
+    gl.Enable(GL_BLEND);
+    gl.BlendFunc(GL_ONE, GL_SRC1_COLOR);
+    gl.UseProgram(m_pane_program);
+    draw_panes();
+    gl.Disable(GL_BLEND);
+  }
   gl.DepthMask(GL_TRUE);
   gl.DepthFunc(GL_LESS);
   gl.QueryCounter(m_queries[1], GL_TIMESTAMP);

@@ -32,6 +32,7 @@ using ProcLoader = void* (*)(const char* name);
   X(ColorMask, PFNGLCOLORMASKPROC)                                                                 \
   X(CullFace, PFNGLCULLFACEPROC)                                                                   \
   X(PolygonOffset, PFNGLPOLYGONOFFSETPROC)                                                         \
+  X(BlendFunc, PFNGLBLENDFUNCPROC)                                                                 \
   X(Finish, PFNGLFINISHPROC)                                                                       \
   X(Flush, PFNGLFLUSHPROC)                                                                         \
   X(PixelStorei, PFNGLPIXELSTOREIPROC)                                                             \

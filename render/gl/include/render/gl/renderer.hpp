@@ -3,17 +3,24 @@
 //
 // Per vertex v (DESIGN.md §4; T_i = (1/π)∫ Y_i H V max(n·ω,0) dω, T_g likewise over the ground):
 //   sky + ground   L_sky(v) = ρ_v (Σ_i L_i T_vi + L_g T_vg)                         [cd/m²]
-//   sun, direct    L_sun(x) = (ρ/π) · E_vn · max(n·s, 0) · V(x)                      [cd/m²]
+//   sun, direct    L_sun(x) = (ρ/π) · E_vn · max(n·s, 0) · V(x) · Π τ_p(θ_sun)        [cd/m²]
 //   sun, bounced   L_b(v)   = (ρ_v/π) · E_vn · B_v                                   [cd/m²]
 // with L_i the sky's SH coefficients (cd/m²), L_g the ground luminance (cd/m²), E_vn the direct normal
 // illuminance of the sun (lx), s the unit sun direction (ENU), V the sun visibility (shadow map with PCF, or
-// the per-vertex array, or 1), B_v the caller's sun-interreflection factor (illuminance at v from sunlight
+// the per-vertex array, or 1), τ_p the transmittance of each pane p between x and the sun (shadow-map mode;
+// the per-vertex array carries it already), B_v the caller's sun-interreflection factor (illuminance at v from sunlight
 // that bounced in the scene, per lux of E_vn; dimensionless). The sky term is evaluated in the vertex
 // shader from SSBOs indexed by gl_VertexID (any number of bands; GL_MAX_VERTEX_ATTRIBS = 16 would not
 // hold 25+ floats), the sun term per fragment. Pixels not covered by geometry show the analytic sky
 // (SkyShaderParams) with the sun's disc. The HDR target is RGBA32F: rgb = linear Rec. 709 RGB whose
 // luminance Y = 0.2126 R + 0.7152 G + 0.0722 B is in cd/m², a = Y (cd/m²). A scalar reflectance gives
 // grey (R = G = B = Y).
+//
+// Both sides of opaque triangles are shaded (a back side with −n and the SceneBuffers::back_* arrays);
+// thin panes (SceneBuffers::panes) are drawn transparent over the opaque image and the sky, τ(θ) at the view
+// angle plus R(θ) × the sky in the mirror direction, and attenuate the direct sun behind them by τ(θ_sun)
+// (a sun-transmittance map beside the shadow map). Passes: [shadow map, + sun transmittance with panes] →
+// opaque → sky → [panes]; the bracketed ones only when needed.
 //
 // Per frame only set_lighting() changes (a few hundred bytes: bands² floats + one uniform block); the
 // shadow map is re-rendered only when the sun direction or the scene changed.
@@ -29,6 +36,7 @@
 #include <vector>
 
 #include "daylight/conventions.hpp"
+#include "daylight/glazing.hpp"
 #include "daylight/sh.hpp"
 #include "render/gl/context.hpp"
 #include "render/gl/sky_shader.hpp"
@@ -42,6 +50,20 @@ using Vec3 = dl::Vec3;
 
 /// Plain per-vertex arrays of a triangle mesh in the ENU world frame (metres). Spans are read during
 /// set_scene() only (copied to GPU buffers).
+///
+/// Back sides: a fragment is seen from its back when the camera and the vertex normal n lie on opposite
+/// sides of the triangle's plane (the geometric plane from the fragment's derivatives, so a winding that
+/// disagrees with the normals does not matter). It is shaded with −n: the direct sun for −n (shadow map
+/// with the receiver offset along −n) and the back_* arrays in place of the front ones — each one that is
+/// empty falls back to the front array (the transfer at vertices is one-sided: the front side's sky light
+/// then shows on both sides).
+///
+/// Panes (thin glazing, dl::Glazing): triangles t with triangle_pane[t] ≥ 0. They are not lit, write no
+/// depth and cast no opaque shadow; they are drawn after the opaque surfaces and the sky, multiplying
+/// what lies behind them by τ(θ) at the view angle and adding R(θ) × the analytic sky in the mirror
+/// direction (RenderSettings::pane_reflection). Direct sun behind panes is multiplied by τ(θ_sun) of the
+/// panes between the surface and the sun (a transmittance map beside the shadow map, SunShadow::ShadowMap;
+/// the per-vertex visibility already carries τ). A scene without panes draws no pane pass.
 struct SceneBuffers {
   int bands = 0;                            ///< SH bands n of `transfer`, [1, 64]; n² coefficients per vertex
   std::span<const float> positions;         ///< 3 per vertex, metres
@@ -52,7 +74,27 @@ struct SceneBuffers {
   std::span<const float> sun_visibility;    ///< 1 per vertex in [0, 1], or empty (then PerVertex mode = 1)
   std::span<const float> sun_bounce;        ///< 1 per vertex B_v (per lux of E_vn), or empty (= 0)
   std::span<const std::uint32_t> indices;   ///< 3 per triangle, counter-clockwise seen from the front
+  // The back side (normal −n) of each vertex; each empty = the front array's values.
+  std::span<const float> back_transfer;         ///< n² per vertex, or empty
+  std::span<const float> back_ground_transfer;  ///< 1 per vertex, or empty (= 0 where back_transfer is given)
+  std::span<const float> back_sun_visibility;   ///< 1 per vertex in [0, 1], or empty
+  std::span<const float> back_sun_bounce;       ///< 1 per vertex, or empty
+  // Glazing.
+  std::span<const dl::Glazing> panes;           ///< pane types (each must validate())
+  std::span<const std::int32_t> triangle_pane;  ///< empty (all opaque) or 1 per triangle: index into panes, −1 opaque
 };
+
+/// Nodes of the renderer's per-pane optics table: τ(c) and R(c) at c_j = (j/(kPaneTableNodes − 1))² (c = |cos θ|
+/// between the ray and the pane's geometric normal; nodes uniform in √c, dense toward grazing incidence where
+/// the Fresnel curves bend), linearly interpolated in √c in the shader. Error against dl::Glazing: ≤ 3·10⁻⁵
+/// for c ≥ 0.02 (θ ≤ 88.9°); ≤ 6·10⁻⁴ below, at the clamp of the Tregenza–Sharples polynomial (c ≈ 0.009)
+/// (renderer_glass_gl_test). Tabulating dl::Glazing keeps one definition of τ(θ) for the simulation and the
+/// picture.
+inline constexpr int kPaneTableNodes = 257;
+/// The table of one pane: 2 floats per node, (τ_j, R_j) = (pane.transmittance(c_j), pane.reflectance(c_j)).
+std::vector<float> pane_optics_table(const dl::Glazing& pane);
+/// The shader's interpolation of such a table at c ∈ [0, 1] (clamped; linear in √c); component 0 = τ, 1 = R.
+double pane_optics_at(std::span<const float> table, double abs_cos_incidence, int component);
 
 /// Axis-aligned bounds of a position array (metres). Empty input gives min = max = 0.
 struct Bounds {
@@ -108,6 +150,10 @@ struct RenderSettings {
   float slope_bias = 2.0f;        ///< glPolygonOffset factor in the shadow pass
   float constant_bias = 2.0f;     ///< glPolygonOffset units in the shadow pass
   float normal_offset_texels = 1.5f;  ///< receiver offset along n, in shadow-map texels
+  /// Panes add R(θ) × the analytic sky (and the sun's disc) in the mirror direction. The scene is not in
+  /// the reflection: a pane seen from inside a room reflects the sky, not the room (a few % too bright
+  /// there, where the room would add ~8 % of its own, dimmer luminance). Needs draw_sky.
+  bool pane_reflection = true;
 };
 
 /// Tone reproduction on the GPU: a GLSL function and its uniforms (render::tone provides the operators).
@@ -155,9 +201,11 @@ class Renderer {
   int bands() const { return m_bands; }
   std::size_t vertex_count() const { return m_vertex_count; }
   const Bounds& scene_bounds() const { return m_bounds; }
-  /// Replace the per-vertex sun visibility / bounce (when the caller recomputes them for a new sun).
-  void update_sun_visibility(std::span<const float> visibility);
-  void update_sun_bounce(std::span<const float> bounce);
+  /// Replace the per-vertex sun visibility / bounce (when the caller recomputes them for a new sun); `back`
+  /// (the back sides', SceneBuffers) empty keeps whatever the back side had.
+  void update_sun_visibility(std::span<const float> visibility, std::span<const float> back = {});
+  void update_sun_bounce(std::span<const float> bounce, std::span<const float> back = {});
+  std::size_t pane_triangle_count() const { return m_pane_index_count / 3; }
 
   /// Per-frame lighting; sky_coefficients must hold at least bands² values (extra bands are ignored,
   /// missing ones throw). Uploads bands² floats and one uniform block.
@@ -182,15 +230,21 @@ class Renderer {
  private:
   void create_targets();
   void render_shadow_map();
+  void render_sun_transmittance(int size);
+  void draw_panes();
+  void update_vertex_array(const char* name, unsigned binding, std::span<const float> values, bool& has);
 
   Context& m_context;
   const Functions& m_gl;
   int m_width = 0, m_height = 0;
   int m_bands = 0;
   std::size_t m_vertex_count = 0;
-  std::size_t m_index_count = 0;
+  std::size_t m_index_count = 0;       // all triangles: the opaque ones first, then the panes
+  std::size_t m_pane_index_count = 0;  // the panes' (the last of the index buffer)
   int m_reflectance_components = 1;
   bool m_has_ground = false, m_has_visibility = false, m_has_bounce = false;
+  bool m_has_back_transfer = false, m_has_back_ground = false, m_has_back_visibility = false,
+       m_has_back_bounce = false;
   Bounds m_bounds;
   RenderSettings m_settings;
   Lighting m_lighting;
@@ -201,16 +255,17 @@ class Renderer {
   // GL objects
   unsigned m_vao = 0;
   unsigned m_index_buffer = 0;
-  std::array<unsigned, 7> m_vertex_buffers{};  // positions, normals, reflectance, transfer, ground, vis, bounce
+  std::array<unsigned, 14> m_buffers{};  // SSBOs by binding (renderer.cpp: Binding); 0 = none (a dummy is bound)
   unsigned m_dummy_buffer = 0;
-  unsigned m_sky_sh_buffer = 0;
   unsigned m_frame_ubo = 0;
   unsigned m_scene_program = 0, m_shadow_program = 0, m_sky_program = 0;
+  unsigned m_pane_program = 0, m_pane_sun_program = 0;
   std::map<std::string, unsigned> m_tone_programs;  // by fragment source (one per operator/mode)
   unsigned m_hdr_fbo = 0, m_hdr_color = 0, m_hdr_depth = 0;
   unsigned m_ldr_fbo = 0, m_ldr_color = 0;
   unsigned m_shadow_fbo = 0, m_shadow_depth = 0;
-  int m_shadow_size = 0;
+  unsigned m_sun_tau_fbo = 0, m_sun_tau = 0;  // R32F: product of τ(θ_sun) of the panes nearer the sun
+  int m_shadow_size = 0, m_sun_tau_size = 0;
   std::array<unsigned, 2> m_queries{};
   bool m_query_pending = false;
   double m_last_gpu_ms = 0.0;
