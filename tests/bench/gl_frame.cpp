@@ -13,9 +13,11 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <utility>
 #include <string>
 #include <vector>
 
+#include "daylight/glazing.hpp"
 #include "daylight/sh.hpp"
 #include "daylight/sky.hpp"
 #include "daylight/sun.hpp"
@@ -166,20 +168,64 @@ void frame_table(render::gl::HeadlessContext& ctx, bool quick) {
         v.sun_term = false;
         v.sky_term = false;
         variants.push_back({"no lighting at all (raster only)", v});
-        for (const auto& var : variants) {
-          renderer.set_settings(var.s);
+        // `moving`: a new sun every frame (shadow map, and with panes the sun-transmittance map, re-rendered).
+        auto time_variant = [&](const char* name, bool moving) {
           renderer.render(cam);
           ctx.gl().Finish();
           const int frames = 8;
           const double w0 = wall_now_s(), c0 = cpu_now_s();
           for (int f = 0; f < frames; ++f) {
+            if (moving) renderer.set_lighting(updater.update(make_sky(jd0 + (f + 1) * (10.0 / 1440.0))));
             renderer.render(cam);
             ctx.gl().Finish();
           }
-          std::printf("|   variant: %s | | | %d | %.1f | %.1f | |\n", var.name, frames,
+          std::printf("|   variant: %s | | | %d | %.1f | %.1f | |\n", name, frames,
                       1e3 * (wall_now_s() - w0) / frames, 1e3 * (cpu_now_s() - c0) / frames);
+        };
+        for (const auto& var : variants) {
+          renderer.set_settings(var.s);
+          time_variant(var.name, false);
         }
         renderer.set_settings({});
+        // Glazing: 16 horizontal clear panes of 20 m × 20 m, 8 m above the terrain's centre (a third of
+        // the view), then back-side transfer arrays (the front's data: the cost is the same).
+        Terrain glazed = t;
+        const std::vector<dl::Glazing> panes = {dl::Glazing{}};
+        std::vector<std::int32_t> triangle_pane(t.indices.size() / 3, -1);
+        for (int j = 0; j < 4; ++j)
+          for (int i = 0; i < 4; ++i) {
+            const auto base = static_cast<std::uint32_t>(glazed.positions.size() / 3);
+            for (const auto& [dx, dy] : {std::pair{0, 0}, {1, 0}, {1, 1}, {0, 1}}) {
+              glazed.positions.insert(glazed.positions.end(), {-44.0f + 22.0f * static_cast<float>(i + dx) - 2.0f * static_cast<float>(dx),
+                                                               -44.0f + 22.0f * static_cast<float>(j + dy) - 2.0f * static_cast<float>(dy), 8.0f});
+              glazed.normals.insert(glazed.normals.end(), {0.0f, 0.0f, 1.0f});
+              glazed.reflectance.push_back(0.0f);
+              glazed.ground.push_back(0.0f);
+              glazed.transfer.insert(glazed.transfer.end(), static_cast<std::size_t>(bands * bands), 0.0f);
+            }
+            glazed.indices.insert(glazed.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+            triangle_pane.insert(triangle_pane.end(), {0, 0});
+          }
+        render::gl::SceneBuffers gb = sb;
+        gb.positions = glazed.positions;
+        gb.normals = glazed.normals;
+        gb.reflectance = glazed.reflectance;
+        gb.transfer = glazed.transfer;
+        gb.ground_transfer = glazed.ground;
+        gb.indices = glazed.indices;
+        gb.panes = panes;
+        gb.triangle_pane = triangle_pane;
+        renderer.set_scene(gb);
+        time_variant("16 panes (transparent pass + sun-transmittance map), static sun", false);
+        time_variant("16 panes, moving sun", true);
+        render::gl::SceneBuffers bb = sb;
+        bb.back_transfer = t.transfer;
+        bb.back_ground_transfer = t.ground;
+        renderer.set_scene(bb);
+        time_variant("no panes, back-side transfer arrays", false);
+        renderer.set_scene(sb);
+        time_variant("no panes, moving sun", true);
+        renderer.set_lighting(updater.update(make_sky(jd0)));
       }
       for (const bool moving : {false, true}) {
         const int frames = nv > 100000 ? 3 : 12;

@@ -1,8 +1,15 @@
 // The conforming refinement used by `daylight render`/`view` (apps/daylight/gl_prt_scene.hpp): every edge
 // ends up no longer than the limit, the area is kept, and no T-junctions appear — on a closed mesh with
-// faces of very different sizes every edge (keyed by its end positions) still has exactly two triangles.
+// faces of very different sizes every edge (keyed by its end positions) still has exactly two triangles;
+// panes stay panes. PrtScene::prepare on a small file: a pane over an open quad reaches the transfer
+// (the quad sees the sky through it, × its diffuse τ), and the back sides get their own transfer (an open
+// quad's underside sees the ground only: T_g = 1, T_sky = 0 — exact, open points have no ray noise).
+
+#include <unistd.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <utility>
 
@@ -57,6 +64,69 @@ TEST(ConformingRefine, ClosedMeshStaysWatertightWithShortEdges) {
     }
   for (const auto& [edge, count] : edges) ASSERT_EQ(count, 2) << "edge with " << count << " triangles: a T-junction";
   EXPECT_EQ(r.triangle_reflectance.size(), r.triangles.size());
+}
+
+TEST(ConformingRefine, PanesStayPanes) {
+  dl::SceneGeometry g = tetrahedron();
+  g.glazings = {dl::Glazing{dl::GlazingModel::Neutral, 0.5, 1.52}};
+  g.triangle_glazing = {-1, 0, -1, -1};  // face 1 is a pane
+  const dl::SceneGeometry r = apps::glprt::PrtScene::conforming_refine(g, 0.5);
+  ASSERT_EQ(r.triangle_glazing.size(), r.triangles.size());
+  ASSERT_EQ(r.glazings.size(), 1u);
+  dl::SceneGeometry pane_part = r, face = g;
+  pane_part.triangles.clear();
+  for (std::size_t t = 0; t < r.triangles.size(); ++t)
+    if (r.triangle_glazing[t] == 0) pane_part.triangles.push_back(r.triangles[t]);
+  face.triangles = {g.triangles[1]};
+  EXPECT_GT(pane_part.triangles.size(), 10u);
+  EXPECT_NEAR(area(pane_part), area(face), 1e-9 * area(face));
+}
+
+TEST(PrtScene, PanesReachTheTransferAndBackSidesGetTheirOwn) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("prt_scene_panes_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  // A 2 m × 2 m floor quad at z = 0 (normal +z) under a 40 m × 40 m clear pane at z = 1 (Fresnel, τ_n 0.88).
+  std::ofstream(dir / "s.mtl") << "newmtl floor\nKd 0.3 0.3 0.3\nnewmtl glazing\nKd 0 0 0\nTf 0.88 0.88 0.88\nd 0\nNi 1.52\n";
+  std::ofstream(dir / "s.obj") << "mtllib s.mtl\nv -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nusemtl floor\nf 1 2 3 4\n"
+                                  "v -20 -20 1\nv 20 -20 1\nv 20 20 1\nv -20 20 1\nusemtl glazing\nf 5 6 7 8\n";
+  apps::glprt::PrtSceneOptions o;
+  o.scene = (dir / "s.obj").string();
+  o.up = "z";
+  o.quiet = true;
+  o.bands = 1;
+  o.rays = 1024;
+  o.bounces = 0;
+  o.sun_bounce_rays = 0;
+  apps::glprt::PrtScene scene;
+  scene.prepare(o);
+  std::filesystem::remove_all(dir);
+  ASSERT_EQ(scene.triangle_pane.size(), scene.indices.size() / 3);
+  EXPECT_EQ(std::count(scene.triangle_pane.begin(), scene.triangle_pane.end(), 0), 2);
+  ASSERT_EQ(scene.panes.size(), 1u);
+  EXPECT_EQ(scene.panes[0].model, dl::GlazingModel::Fresnel);
+  const render::gl::SceneBuffers b = scene.buffers();
+  EXPECT_EQ(b.triangle_pane.size(), scene.triangle_pane.size());
+  ASSERT_EQ(scene.back_transfer.size(), scene.transfer.size());
+  const double y00 = 0.5 / std::sqrt(dl::kPi);  // T_00 of an open upward plane: Y_00 · (1/π)∫cos dω = Y_00
+  // The pane covers the sky to 87° from the zenith: T_00 ≈ Y_00 · τ_diffuse = Y_00 · 0.80 (Fresnel 0.88).
+  const double tau_diffuse = scene.panes[0].diffuse_transmittance();
+  for (std::size_t v = 0; v < scene.positions.size() / 3; ++v) {
+    if (scene.positions[3 * v + 2] > 0.5f) continue;  // the pane's vertices carry nothing
+    EXPECT_NEAR(scene.transfer[v], y00 * tau_diffuse, 0.02 * y00) << v;
+    EXPECT_NEAR(scene.back_transfer[v], 0.0, 1e-6) << v;
+    EXPECT_NEAR(scene.back_ground[v], 1.0, 1e-6) << v;
+  }
+  o.back_sides = "front";
+  apps::glprt::PrtScene front_only;
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "s.mtl") << "newmtl floor\nKd 0.3 0.3 0.3\n";
+  std::ofstream(dir / "s.obj") << "mtllib s.mtl\nv -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nusemtl floor\nf 1 2 3 4\n";
+  front_only.prepare(o);
+  std::filesystem::remove_all(dir);
+  EXPECT_TRUE(front_only.back_transfer.empty());
+  EXPECT_TRUE(front_only.triangle_pane.empty());
+  EXPECT_NEAR(front_only.transfer[0], y00, 1e-6);  // open: exact (stored as float)
 }
 
 }  // namespace

@@ -31,9 +31,10 @@ using render::gl::Renderer;
 using render::gl::RenderSettings;
 using render::gl::SunShadow;
 
-// Float arithmetic on the GPU (blending, dot products): measured ≤ 2e-7 relative on llvmpipe.
+// Float arithmetic on the GPU (blending, dot products): measured ≤ 1.1e-7 relative on llvmpipe.
 constexpr double kFloatRelTol = 1e-5;
-// τ or R read through the 257-node table at a float cos θ (table error ≤ 3e-5 for c ≥ 0.02, float c ~1e-7).
+// τ or R read through the 257-node table at a float cos θ (table error ≤ 3e-5 for c ≥ 0.02, float c ~1e-7):
+// measured ≤ 8.2e-6 on llvmpipe.
 constexpr double kTableAbsTol = 1e-4;
 // Sky evaluated in float on the GPU vs double on the CPU (prt_gl_test: ≤ 2e-6 relative).
 constexpr double kSkyRelTol = 1e-4;
