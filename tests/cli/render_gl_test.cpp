@@ -40,6 +40,20 @@ Result run(const std::string& command_and_args, const std::string& env_prefix = 
 
 const std::string kScene = std::string(DAYLIGHT_REFERENCES_DIR) + "/scenes/cube_on_ground.obj";
 
+// The CLI's `--sky cie:12 --zenith-luminance Lz [--sun-illuminance E_vn] --sun-altitude h --sun-azimuth A`.
+dl::Sky cie12_sky(double zenith_cd_m2, double altitude_deg, double azimuth_deg, double sun_normal_lx = 0.0) {
+  dl::SkySpec spec;
+  spec.model = dl::SkyModelKind::CieGeneral;
+  spec.cie_type = 12;
+  spec.zenith_model = dl::ZenithLuminanceModel::User;
+  spec.zenith_luminance_cd_m2 = zenith_cd_m2;
+  if (sun_normal_lx > 0.0) {
+    spec.sun_model = dl::SunIlluminanceModel::User;
+    spec.sun_normal_illuminance_lx = sun_normal_lx;
+  }
+  return dl::Sky(spec, {dl::deg_to_rad(altitude_deg), dl::deg_to_rad(azimuth_deg)});
+}
+
 #define SKIP_WITHOUT_GL(r)                                                              \
   if ((r).status != 0 && (r).err.find("EGL") != std::string::npos)                     \
   GTEST_SKIP() << "no usable OpenGL context: " << (r).err
@@ -75,14 +89,7 @@ TEST(RenderCli, OpenGroundReadsAnalyticLuminance) {
                        "--exr " + exr.string());
   SKIP_WITHOUT_GL(r);
   ASSERT_EQ(r.status, 0) << r.err;
-  dl::SkySpec spec;
-  spec.model = dl::SkyModelKind::CieGeneral;
-  spec.cie_type = 12;
-  spec.zenith_model = dl::ZenithLuminanceModel::User;
-  spec.zenith_luminance_cd_m2 = 4000.0;
-  spec.sun_model = dl::SunIlluminanceModel::User;
-  spec.sun_normal_illuminance_lx = 70000.0;
-  const dl::Sky sky(spec, {dl::deg_to_rad(35.0), dl::deg_to_rad(160.0)});
+  const dl::Sky sky = cie12_sky(4000.0, 35.0, 160.0, 70000.0);
   const double expected = 0.2 / dl::kPi * (sky.horizontal_sky_illuminance_lx() + sky.horizontal_sun_illuminance_lx());
   const apps::ExrImage img = apps::read_exr(exr);
   ASSERT_TRUE(img.Y.has_value());
@@ -111,12 +118,7 @@ TEST(RenderCli, GlazedWindowShowsTheSkyAttenuatedByThePane) {
                        "--exr " + exr.string());
   SKIP_WITHOUT_GL(r);
   ASSERT_EQ(r.status, 0) << r.err;
-  dl::SkySpec spec;
-  spec.model = dl::SkyModelKind::CieGeneral;
-  spec.cie_type = 12;
-  spec.zenith_model = dl::ZenithLuminanceModel::User;
-  spec.zenith_luminance_cd_m2 = 5000.0;
-  const dl::Sky sky(spec, {dl::deg_to_rad(40.0), dl::deg_to_rad(180.0)});
+  const dl::Sky sky = cie12_sky(5000.0, 40.0, 180.0);
   const dl::Vec3 d = glm::normalize(dl::Vec3{0.0, -4.0, 0.3});
   const dl::Vec3 mirror{d.x, -d.y, d.z};
   const dl::Glazing pane{dl::GlazingModel::Fresnel, 0.88, 1.52};

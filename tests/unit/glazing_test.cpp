@@ -21,14 +21,21 @@ double plate_series(double r, double a) {
   return sum;
 }
 
-// Independent Fresnel pane at incidence θ [rad] with single-pass internal transmittance a at normal
-// incidence: r_s = sin²(θ−θt)/sin²(θ+θt), r_p = tan²(θ−θt)/tan²(θ+θt) [Born & Wolf 1999, eqs. 1.5.(21)].
-double pane(double theta, double n, double a) {
+// Independent Fresnel interfaces at incidence θ [rad]: r_s = sin²(θ−θt)/sin²(θ+θt), r_p = tan²(θ−θt)/tan²(θ+θt)
+// [Born & Wolf 1999, eqs. 1.5.(21)], and the internal transmittance along the refracted path a^(1/cos θt) for
+// the single-pass internal transmittance a at normal incidence.
+struct Interfaces {
+  double rs, rp, at;
+};
+Interfaces interfaces(double theta, double n, double a) {
   const double tt = std::asin(std::sin(theta) / n);
-  const double rs = std::pow(std::sin(theta - tt) / std::sin(theta + tt), 2);
-  const double rp = std::pow(std::tan(theta - tt) / std::tan(theta + tt), 2);
-  const double at = std::pow(a, 1.0 / std::cos(tt));
-  return 0.5 * (plate_series(rs, at) + plate_series(rp, at));
+  return {std::pow(std::sin(theta - tt) / std::sin(theta + tt), 2), std::pow(std::tan(theta - tt) / std::tan(theta + tt), 2),
+          std::pow(a, 1.0 / std::cos(tt))};
+}
+
+double pane(double theta, double n, double a) {
+  const Interfaces f = interfaces(theta, n, a);
+  return 0.5 * (plate_series(f.rs, f.at) + plate_series(f.rp, f.at));
 }
 
 // The reflected series r + Σ_k (1 − r)² r^(2k+1) a^(2k+2) for one polarisation [Born & Wolf 1999, §7.6].
@@ -39,11 +46,8 @@ double plate_reflection_series(double r, double a) {
 }
 
 double pane_reflectance(double theta, double n, double a) {
-  const double tt = std::asin(std::sin(theta) / n);
-  const double rs = std::pow(std::sin(theta - tt) / std::sin(theta + tt), 2);
-  const double rp = std::pow(std::tan(theta - tt) / std::tan(theta + tt), 2);
-  const double at = std::pow(a, 1.0 / std::cos(tt));
-  return 0.5 * (plate_reflection_series(rs, at) + plate_reflection_series(rp, at));
+  const Interfaces f = interfaces(theta, n, a);
+  return 0.5 * (plate_reflection_series(f.rs, f.at) + plate_reflection_series(f.rp, f.at));
 }
 
 }  // namespace

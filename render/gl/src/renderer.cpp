@@ -351,6 +351,18 @@ CameraMatrices camera_matrices(const Camera& camera, const Bounds& bounds, doubl
   return m;
 }
 
+// A size × size texture of the sun's view (shadow depth, sun transmittance): bilinear, clamped at the edges.
+unsigned create_light_texture(const Functions& gl, GLenum internal_format, int size) {
+  unsigned t = 0;
+  gl.CreateTextures(GL_TEXTURE_2D, 1, &t);
+  gl.TextureStorage2D(t, 1, internal_format, size, size);
+  gl.TextureParameteri(t, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  gl.TextureParameteri(t, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  gl.TextureParameteri(t, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  gl.TextureParameteri(t, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  return t;
+}
+
 void check_gl(const Functions& gl, const char* where) {
   const GLenum err = gl.GetError();
   if (err != GL_NO_ERROR) throw ContextError(std::string("GL error ") + std::to_string(err) + " in " + where);
@@ -727,12 +739,7 @@ void Renderer::render_shadow_map() {
       gl.DeleteFramebuffers(1, &m_shadow_fbo);
       gl.DeleteTextures(1, &m_shadow_depth);
     }
-    gl.CreateTextures(GL_TEXTURE_2D, 1, &m_shadow_depth);
-    gl.TextureStorage2D(m_shadow_depth, 1, GL_DEPTH_COMPONENT32F, size, size);
-    gl.TextureParameteri(m_shadow_depth, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-    gl.TextureParameteri(m_shadow_depth, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-    gl.TextureParameteri(m_shadow_depth, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    gl.TextureParameteri(m_shadow_depth, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    m_shadow_depth = create_light_texture(gl, GL_DEPTH_COMPONENT32F, size);
     gl.TextureParameteri(m_shadow_depth, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
     gl.TextureParameteri(m_shadow_depth, GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
     gl.CreateFramebuffers(1, &m_shadow_fbo);
@@ -792,12 +799,7 @@ void Renderer::render_sun_transmittance(int size) {
       gl.DeleteFramebuffers(1, &m_sun_tau_fbo);
       gl.DeleteTextures(1, &m_sun_tau);
     }
-    gl.CreateTextures(GL_TEXTURE_2D, 1, &m_sun_tau);
-    gl.TextureStorage2D(m_sun_tau, 1, GL_R32F, size, size);
-    gl.TextureParameteri(m_sun_tau, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-    gl.TextureParameteri(m_sun_tau, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-    gl.TextureParameteri(m_sun_tau, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    gl.TextureParameteri(m_sun_tau, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    m_sun_tau = create_light_texture(gl, GL_R32F, size);
     gl.CreateFramebuffers(1, &m_sun_tau_fbo);
     gl.NamedFramebufferTexture(m_sun_tau_fbo, GL_COLOR_ATTACHMENT0, m_sun_tau, 0);
     gl.NamedFramebufferTexture(m_sun_tau_fbo, GL_DEPTH_ATTACHMENT, m_shadow_depth, 0);
