@@ -127,6 +127,8 @@ int run(Options& o) {
   attributes["daylight.ground_luminance_cd_m2"] = std::to_string(sky.ground_luminance_cd_m2());
   attributes["daylight.sh_bands"] = std::to_string(scene.bands);
   attributes["daylight.sun_shadow"] = o.shadow;
+  attributes["daylight.pane_triangles"] = std::to_string(renderer.pane_triangle_count());
+  attributes["daylight.back_sides"] = o.scene.back_sides;
   attributes["daylight.camera"] = "position " + std::to_string(camera.position.x) + "," +
                                   std::to_string(camera.position.y) + "," + std::to_string(camera.position.z) +
                                   " target " + std::to_string(camera.target.x) + "," +

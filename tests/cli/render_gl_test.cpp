@@ -128,6 +128,8 @@ TEST(RenderCli, GlazedWindowShowsTheSkyAttenuatedByThePane) {
   ASSERT_TRUE(img.Y.has_value());
   EXPECT_NEAR(img.Y->at(16, 16), expected, 1e-3 * expected);
   EXPECT_LT(img.Y->at(16, 16), 0.97 * sky.luminance_cd_m2(d));  // not the open sky
+  EXPECT_GE(std::stoi(img.attributes.at("daylight.pane_triangles")), 2);  // the quad, split by --max-edge
+  EXPECT_EQ(img.attributes.at("daylight.back_sides"), "traced");
 }
 
 TEST(RenderCli, BadInputExitsTwoNamingTheOption) {

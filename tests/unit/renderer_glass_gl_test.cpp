@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <ostream>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -284,6 +285,8 @@ struct SunPaneCase {
   int panes;
   dl::Glazing glazing;
 };
+
+void PrintTo(const SunPaneCase& c, std::ostream* os) { *os << c.name; }
 
 class SunThroughPanes : public ::testing::TestWithParam<SunPaneCase> {};
 
