@@ -63,7 +63,9 @@ using Vec3 = dl::Vec3;
 /// what lies behind them by τ(θ) at the view angle and adding R(θ) × the analytic sky in the mirror
 /// direction (RenderSettings::pane_reflection). Direct sun behind panes is multiplied by τ(θ_sun) of the
 /// panes between the surface and the sun (a transmittance map beside the shadow map, SunShadow::ShadowMap;
-/// the per-vertex visibility already carries τ). A scene without panes draws no pane pass.
+/// the per-vertex visibility already carries τ). A scene without panes draws no pane pass. Overlapping panes:
+/// their τ multiply in any order (dst ← R·L + τ·dst by dual-source blending), but a farther pane's reflection
+/// is attenuated by a nearer one only when the farther is drawn first (triangle order; not sorted).
 struct SceneBuffers {
   int bands = 0;                            ///< SH bands n of `transfer`, [1, 64]; n² coefficients per vertex
   std::span<const float> positions;         ///< 3 per vertex, metres
