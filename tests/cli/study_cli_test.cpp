@@ -6,7 +6,10 @@
 
 #include <cmath>
 #include <filesystem>
+#include <cstdio>
 #include <fstream>
+#include <sstream>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -133,4 +136,67 @@ TEST(StudyCli, BadInputFailsWithOneLineAndWritesNothing) {
   EXPECT_EQ(missing.status, 2) << missing.err;
   EXPECT_NE(missing.err.find("nope.obj"), std::string::npos) << missing.err;
   EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
+namespace {
+
+// The example room with every other wall quad's winding reversed (OBJ without normals: the normals follow
+// the winding, so those walls face out of the room), as exported models often are.
+fs::path flipped_room(const fs::path& dir) {
+  std::ifstream in(kScenes + "/sidelit_room.obj");
+  std::ofstream out(dir / "flipped.obj");
+  std::string line;
+  int faces = 0;
+  while (std::getline(in, line)) {
+    if (line.rfind("mtllib", 0) == 0) line = "mtllib " + kScenes + "/sidelit_room.mtl";
+    if (line.rfind("f ", 0) == 0 && faces++ % 2 == 0) {
+      std::istringstream s(line.substr(2));
+      std::vector<std::string> idx;
+      for (std::string t; s >> t;) idx.push_back(t);
+      line = "f";
+      for (auto it = idx.rbegin(); it != idx.rend(); ++it) line += " " + *it;
+    }
+    out << line << "\n";
+  }
+  return dir / "flipped.obj";
+}
+
+std::vector<double> study_df(const fs::path& obj, const fs::path& out, const std::string& extra) {
+  const auto r = run_daylight("study --quiet '" + obj.string() + "' --up z --sensors '" + kScenes +
+                              "/sidelit_room_sensors.csv' --lat 51.4769 --lon 0 --time 2026-03-20T12:00:00Z " + extra +
+                              " --out '" + out.string() + "'");
+  EXPECT_EQ(r.status, 0) << r.err;
+  const auto csv = read_sensors_output(out / "sensors.csv");
+  std::vector<double> df;
+  for (const auto& row : csv.rows) df.push_back(apps::parse_double(row[csv.require_column("daylight_factor_pct", "")], "df"));
+  return df;
+}
+
+}  // namespace
+
+TEST(StudyCli, InconsistentNormalsGiveTheSameDaylightFactorByDefault) {
+  // Two-sided surfaces (the default, --sides two): half the walls, ceiling or floor of the room flipped give
+  // the DF of the consistent room within the Monte-Carlo noise of the bounce (the flipped surfaces' back
+  // sides have their own rays; measured: mean |ΔDF|/DF 0.30 %, mean DF −0.01 %). One-sided (--sides one)
+  // the flipped surfaces reflect nothing and the mean DF drops by 11.5 % — the test can fail.
+  const auto dir = cli_test::scratch("study_flipped");
+  const fs::path flipped = flipped_room(dir);
+  const auto ref = study_df(kScenes + "/sidelit_room.obj", dir / "consistent", "");
+  const auto two = study_df(flipped, dir / "two", "");
+  const auto one = study_df(flipped, dir / "one", "--sides one");
+  ASSERT_EQ(ref.size(), 96u);
+  ASSERT_EQ(two.size(), ref.size());
+  ASSERT_EQ(one.size(), ref.size());
+  double mean_abs = 0.0, sum_ref = 0.0, sum_two = 0.0, sum_one = 0.0;
+  for (std::size_t i = 0; i < ref.size(); ++i) {
+    mean_abs += std::abs(two[i] - ref[i]) / ref[i] / static_cast<double>(ref.size());
+    sum_ref += ref[i];
+    sum_two += two[i];
+    sum_one += one[i];
+  }
+  std::printf("flipped room, two-sided: mean |ΔDF|/DF %.2f %%, mean DF %+.2f %%; one-sided: mean DF %+.1f %%\n",
+              100.0 * mean_abs, 100.0 * (sum_two / sum_ref - 1.0), 100.0 * (sum_one / sum_ref - 1.0));
+  EXPECT_LT(mean_abs, 0.015);
+  EXPECT_NEAR(sum_two / sum_ref, 1.0, 0.005);
+  EXPECT_LT(sum_one / sum_ref, 0.95);
 }

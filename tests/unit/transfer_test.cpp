@@ -85,7 +85,8 @@ TEST(Transfer, NothingAboveTheHorizonMeansNoRays) {
   const dl::RayScene scene(g);
   std::vector<dl::SamplePoint> pts{{{0, 0, 1}, {0, 0, 1}}};
   const auto r = dl::compute_transfer(scene, pts, {});
-  EXPECT_EQ(r.stats.points_without_rays, 5u);  // the sensor and the quad's 4 vertices (bounce source)
+  EXPECT_EQ(r.stats.points_without_rays, 1u);  // the sensor; no gather reaches the quad's vertices:
+  EXPECT_EQ(r.stats.vertex_points, 0u);         // their sides are not computed
   EXPECT_EQ(r.stats.occlusion_rays + r.stats.closest_hit_rays, 0u);
 }
 

@@ -46,8 +46,21 @@ std::vector<TriangleOptics> Mesh::triangle_optics() const {
   return out;
 }
 
+SurfaceSides parse_surface_sides(std::string_view text) {
+  if (text == "two") return SurfaceSides::Two;
+  if (text == "file") return SurfaceSides::File;
+  if (text == "one") return SurfaceSides::One;
+  throw dl::InvalidArgument("--sides = '" + std::string(text) + "' (valid: two, file, one)");
+}
+
 dl::SceneGeometry Mesh::geometry() const {
-  dl::SceneGeometry g{positions, normals, triangles, triangle_reflectances(), {}, {}};
+  dl::SceneGeometry g{positions, normals, triangles, triangle_reflectances(), {}, {}, {}};
+  if (sides == SurfaceSides::One) g.triangle_one_sided.assign(triangles.size(), 1);
+  if (sides == SurfaceSides::File) {
+    g.triangle_one_sided.assign(triangles.size(), 0);
+    for (std::size_t t = 0; t < triangles.size(); ++t)
+      if (const Material* m = material_of(t)) g.triangle_one_sided[t] = m->double_sided ? 0 : 1;
+  }
   std::vector<std::int32_t> pane_of(materials.size(), -1);
   for (std::size_t m = 0; m < materials.size(); ++m)
     if (materials[m].kind == MaterialKind::Glass) {
@@ -298,6 +311,7 @@ Mesh load_scene_from_memory(std::string_view bytes, SceneFormat format, const st
                               (read > 0 ? " left: all " + std::to_string(read) + " are degenerate (zero area)" : std::string{}));
   warn_defaulted_materials(mesh.materials, mesh.material_use(), &rep.warnings);
   mesh.glass_model = options.glass_model;
+  mesh.sides = options.sides;
   const auto use = mesh.material_use();
   for (std::size_t i = 0; i < mesh.materials.size(); ++i) {
     Material& m = mesh.materials[i];

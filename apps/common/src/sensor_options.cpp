@@ -28,6 +28,10 @@ void SceneFrameOptions::add_to(CLI::App& app) {
                  "that gives its normal-incidence transmittance, as Radiance's glass) or tregenza-sharples (the clear-glass "
                  "polynomial of CIE 171:2006, scaled to it)")
       ->capture_default_str();
+  app.add_option("--sides", sides,
+                 "Which faces of opaque surfaces reflect: two (both, Radiance's convention: exported models have "
+                 "inconsistent normals), file (each material's double_sided: glTF doubleSided, OBJ both), one (the front)")
+      ->capture_default_str();
 }
 
 void SceneFrameOptions::validate() const {
@@ -37,6 +41,7 @@ void SceneFrameOptions::validate() const {
   (void)length_unit_m(units, "--units");
   if (glass_model != "fresnel" && glass_model != "tregenza-sharples")
     throw dl::InvalidArgument("--glass-model = '" + glass_model + "' (valid: fresnel, tregenza-sharples)");
+  (void)parse_surface_sides(sides);
 }
 
 dl::UpAxis SceneFrameOptions::up_axis() const {
@@ -53,6 +58,7 @@ Mesh SceneFrameOptions::load(SceneLoadReport* report) const {
   SceneLoadOptions options;
   options.unit_m = unit_m();
   options.glass_model = dl::parse_glazing_model(glass_model);
+  options.sides = parse_surface_sides(sides);
   if (!materials.empty()) options.material_table = read_material_table(materials);
   return load_scene(scene, up_axis(), north_rad(), options, report);
 }
@@ -76,6 +82,7 @@ nlohmann::ordered_json SceneFrameOptions::summary_json(const Mesh& mesh) const {
   j["units"] = units;
   j["materials_table"] = materials.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(materials);
   j["glass_model"] = glass_model;
+  j["sides"] = sides;
   j["bounding_box_m"] = {{"frame", "world ENU (x east, y north, z up)"},
                          {"min", {b.lo.x, b.lo.y, b.lo.z}},
                          {"max", {b.hi.x, b.hi.y, b.hi.z}},

@@ -131,8 +131,10 @@ std::uint64_t transfer_key(const Mesh& mesh, const std::vector<Sensor>& sensors,
   h.add_values(std::span<const std::array<std::uint32_t, 3>>(mesh.triangles));
   const auto rho = mesh.triangle_reflectances();
   h.add_values(std::span<const double>(rho));
-  // The panes (none in an unglazed scene, whose key is therefore what it was).
+  // The panes (none in an unglazed scene, whose key is therefore what it was) and the sidedness.
   const dl::SceneGeometry g = mesh.geometry();
+  h.add_string("sides " + std::to_string(static_cast<int>(mesh.sides)));
+  h.add_values(std::span<const std::uint8_t>(g.triangle_one_sided));
   if (!g.glazings.empty()) {
     h.add_string("glazing");
     for (const dl::Glazing& gl : g.glazings) {

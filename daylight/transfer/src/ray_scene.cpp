@@ -28,6 +28,9 @@ RayScene::RayScene(const SceneGeometry& geometry) : m_impl(std::make_unique<Impl
   if (g.triangle_reflectance.size() != g.triangles.size())
     throw InvalidArgument("scene geometry: " + std::to_string(g.triangle_reflectance.size()) +
                           " reflectances for " + std::to_string(g.triangles.size()) + " triangles");
+  if (g.triangles.size() >= (std::size_t{1} << 31) || g.positions.size() >= (std::size_t{1} << 31))
+    throw InvalidArgument("scene geometry: " + std::to_string(g.triangles.size()) + " triangles, " +
+                          std::to_string(g.positions.size()) + " vertices: at most 2^31 − 1 of each");
   if (!g.triangle_glazing.empty() && g.triangle_glazing.size() != g.triangles.size())
     throw InvalidArgument("scene geometry: " + std::to_string(g.triangle_glazing.size()) + " glazing indices for " +
                           std::to_string(g.triangles.size()) + " triangles (none or one per triangle)");
@@ -38,6 +41,9 @@ RayScene::RayScene(const SceneGeometry& geometry) : m_impl(std::make_unique<Impl
                             " out of range [−1, " + std::to_string(g.glazings.size()) + ")");
   }
   for (const Glazing& gl : g.glazings) gl.validate();
+  if (!g.triangle_one_sided.empty() && g.triangle_one_sided.size() != g.triangles.size())
+    throw InvalidArgument("scene geometry: " + std::to_string(g.triangle_one_sided.size()) + " sidedness flags for " +
+                          std::to_string(g.triangles.size()) + " triangles (none or one per triangle)");
   for (std::size_t t = 0; t < g.triangles.size(); ++t) {
     const double rho = g.triangle_reflectance[t];
     require_in_range("triangle reflectance", rho, 0.0, 1.0);
@@ -203,6 +209,8 @@ SceneGeometry refine_by(const SceneGeometry& g, const EdgeOf& edge_of) {
   };
   if (!g.triangle_glazing.empty() && g.triangle_glazing.size() != g.triangles.size())
     throw InvalidArgument("refine_geometry: glazing indices must be none or one per triangle");
+  if (!g.triangle_one_sided.empty() && g.triangle_one_sided.size() != g.triangles.size())
+    throw InvalidArgument("refine_geometry: sidedness flags must be none or one per triangle");
   out.glazings = g.glazings;
   for (std::size_t t = 0; t < g.triangles.size(); ++t) {
     const auto& tri = g.triangles[t];
@@ -230,6 +238,8 @@ SceneGeometry refine_by(const SceneGeometry& g, const EdgeOf& edge_of) {
         }
       }
     if (!g.triangle_glazing.empty()) out.triangle_glazing.insert(out.triangle_glazing.end(), out.triangles.size() - before, g.triangle_glazing[t]);
+    if (!g.triangle_one_sided.empty())
+      out.triangle_one_sided.insert(out.triangle_one_sided.end(), out.triangles.size() - before, g.triangle_one_sided[t]);
   }
   return out;
 }

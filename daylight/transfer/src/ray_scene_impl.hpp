@@ -158,6 +158,13 @@ struct VertexSupport {
 };
 VertexSupport vertex_support(const SceneGeometry& g);
 
+// Removes from each vertex's support the incident triangles whose centroid the vertex does not see (a
+// wall standing on a tessellated ground hides the ground triangles under it from the vertex at its foot:
+// rays started there would begin inside the building). Keeps a support whole when all or none is hidden.
+// One short occlusion ray per (vertex, incident triangle).
+void prune_hidden_support(const RayScene& scene, const std::vector<Vec3>& origin, const std::vector<Vec3>& normal,
+                          VertexSupport& vs);
+
 // Ray origin k of vertex v: a point of its support with density ∝ φ_v (triangle by area, then the
 // vertex's barycentric weight ~ Beta(2, 2) as the median of three uniforms, the rest uniform), lifted by
 // ε along the triangle's face normal (the side of the vertex normal n). `bits` is one hash per ray.

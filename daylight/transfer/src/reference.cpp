@@ -110,8 +110,9 @@ ReferenceResult reference_illuminance(const RayScene& scene, std::span<const Sam
             }
             const std::size_t tri = impl.triangle_of(rh.hit.primID);
             const double rho = g.triangle_reflectance[tri];
-            const Vec3 fn = impl.face_normal[tri];
-            if (depth >= s.bounces || rho <= 0.0 || glm::dot(d, fn) >= 0.0) break;  // black / back face / depth
+            const bool front = glm::dot(d, impl.face_normal[tri]) < 0.0;
+            if (depth >= s.bounces || rho <= 0.0 || (!front && !g.is_two_sided(tri))) break;  // black / depth
+            const Vec3 fn = front ? impl.face_normal[tri] : -impl.face_normal[tri];  // the side it arrived at
             throughput *= rho;
             const auto& t = g.triangles[tri];
             const double u = rh.hit.u, v = rh.hit.v;

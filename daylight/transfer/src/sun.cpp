@@ -16,6 +16,8 @@ namespace dl {
 namespace {
 
 constexpr std::uint64_t kStreamSunGather = 3;
+// Stored hits: the top bit of the triangle index marks a hit on the back face (two-sided surfaces).
+constexpr std::uint32_t kBackFace = 0x80000000u;
 
 // Direction k of K over the sun's disc: uniform in solid angle within the cone of half-angle r about s
 // (cos θ uniform in [cos r, 1]), a Fibonacci spiral; K = 1 is the centre.
@@ -153,16 +155,35 @@ void gather_hits(const RayScene::Impl& impl, const Vec3& o, const Vec3& n, int r
     const std::uint32_t tri = impl.triangle_of(rh.hit.primID);
     const double rho = impl.geometry.triangle_reflectance[tri];
     const Vec3 d{rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z};
-    if (rho <= 0.0 || glm::dot(d, impl.face_normal[tri]) >= 0.0) continue;  // black / back face
+    const bool front = glm::dot(d, impl.face_normal[tri]) < 0.0;
+    if (rho <= 0.0 || (!front && !impl.geometry.is_two_sided(tri))) continue;  // black / one-sided back face
     const double tau = impl.glass ? impl.pane_transmittance(rh.ray) : 1.0;
-    if (tau > 0.0) on_hit(tri, rh.hit.u, rh.hit.v, static_cast<float>(tau));
+    if (tau > 0.0) on_hit(front ? tri : tri | kBackFace, rh.hit.u, rh.hit.v, static_cast<float>(tau));
   }
 }
 
-double interpolate(const RayScene::Impl& impl, const std::vector<double>& f, std::uint32_t tri, float u, float v) {
+// The vertex side a hit on triangle `tri` (front face or not) meets at vertex x: its front when the
+// vertex normal is on the face side the ray arrived at (as in the transfer's gathers).
+std::uint32_t hit_side(const RayScene::Impl& impl, std::uint32_t tri, bool front, std::uint32_t x) {
+  const auto& g = impl.geometry;
+  return (glm::dot(impl.face_normal[tri], g.normals[x]) >= 0.0) == front
+             ? x
+             : static_cast<std::uint32_t>(x + g.positions.size());
+}
+
+// f interpolated at a stored hit (triangle with kBackFace, barycentrics) from the computed vertex sides
+// (slot[side] ≥ 0; others are 0).
+double interpolate(const RayScene::Impl& impl, const std::vector<double>& f, const std::vector<std::int32_t>& slot,
+                   std::uint32_t hit_tri, float u, float v) {
+  const std::uint32_t tri = hit_tri & ~kBackFace;
+  const bool front = (hit_tri & kBackFace) == 0;
   const auto& t = impl.geometry.triangles[tri];
-  return (1.0 - static_cast<double>(u) - static_cast<double>(v)) * f[t[0]] + static_cast<double>(u) * f[t[1]] +
-         static_cast<double>(v) * f[t[2]];
+  auto at = [&](std::uint32_t x) {
+    const std::int32_t k = slot[hit_side(impl, tri, front, x)];
+    return k < 0 ? 0.0 : f[static_cast<std::size_t>(k)];
+  };
+  return (1.0 - static_cast<double>(u) - static_cast<double>(v)) * at(t[0]) + static_cast<double>(u) * at(t[1]) +
+         static_cast<double>(v) * at(t[2]);
 }
 
 }  // namespace
@@ -190,10 +211,11 @@ void direct_at_hits(const RayScene::Impl& impl, std::span<const Hit> hits, const
   L.weight.clear();
   for (std::size_t k = 0; k < hits.size(); ++k) {
     const Hit& h = hits[k];
-    const Vec3 fn = impl.face_normal[h.triangle];
+    const std::uint32_t tri = h.triangle & ~kBackFace;
+    const Vec3 fn = (h.triangle & kBackFace) ? -impl.face_normal[tri] : impl.face_normal[tri];  // the side hit
     const double c = glm::dot(fn, s);
-    if (c <= 0.0 || !may_be_lit(h.triangle)) continue;
-    const auto& t = g.triangles[h.triangle];
+    if (c <= 0.0 || !may_be_lit(tri)) continue;
+    const auto& t = g.triangles[tri];
     const double u = static_cast<double>(h.u), w = static_cast<double>(h.v);
     const Vec3 x = (1.0 - u - w) * g.positions[t[0]] + u * g.positions[t[1]] + w * g.positions[t[2]];
     L.origins.push_back(x + eps * fn);
@@ -245,19 +267,22 @@ SunBounceGather::SunBounceGather(const RayScene& scene, std::span<const SamplePo
   const RayScene::Impl& impl = scene.impl();
   const double eps = scene.ray_epsilon_m();
   std::vector<std::vector<SurfaceHit>> per_point(points.size());
-  std::vector<std::vector<SurfaceHit>> per_vertex;
   const bool glass = impl.glass != nullptr;
-  std::vector<std::vector<float>> per_point_tau(glass ? points.size() : 0), per_vertex_tau;
+  std::vector<std::vector<float>> per_point_tau(glass ? points.size() : 0);
+  const auto& g = impl.geometry;
+  const std::size_t V = g.positions.size();
   VertexSupport support;  // the vertices' gathers start over their supports (ray_scene_impl.hpp)
+  std::vector<Vec3> front_origin, front_normal;
   if (bounces >= 2) {
-    vertex_ray_origins(scene, m_vertex_origin, m_vertex_normal);
-    per_vertex.resize(m_vertex_origin.size());
-    if (glass) per_vertex_tau.resize(m_vertex_origin.size());
-    support = vertex_support(impl.geometry);
+    vertex_ray_origins(scene, front_origin, front_normal);
+    support = vertex_support(g);
+    prune_hidden_support(scene, front_origin, front_normal, support);
   }
   tbb::task_arena arena(resolve_threads(threads));
+  m_slot.assign(bounces >= 2 ? 2 * V : 0, -1);
   if (bounces == 0) {
     m_offsets.assign(points.size() + 1, 0);
+    m_vertex_offsets.assign(1, 0);
     return;
   }
   // The points' hits are stored while they fit the memory limit (at most 12 bytes per ray); beyond it each
@@ -270,39 +295,78 @@ SunBounceGather::SunBounceGather(const RayScene& scene, std::span<const SamplePo
     m_point_normal[p] = glm::normalize(points[p].normal);
     m_point_origin[p] = points[p].position + eps * m_point_normal[p];
   }
+  // Vertex sides (front: where the vertex normal points; back: the other face of a two-sided surface) are
+  // computed only where the points' hits lead, level by level (bounces − 1 levels), in side order: the set
+  // and the numbers do not depend on the thread count.
+  std::vector<std::atomic<std::uint8_t>> marks(m_slot.size());
+  for (auto& m : marks) m.store(0, std::memory_order_relaxed);
+  auto mark_hit = [&](std::uint32_t hit_tri) {
+    if (marks.empty()) return;
+    const std::uint32_t tri = hit_tri & ~kBackFace;
+    for (std::uint32_t x : g.triangles[tri]) marks[hit_side(impl, tri, (hit_tri & kBackFace) == 0, x)].store(1, std::memory_order_relaxed);
+  };
+  std::vector<std::vector<SurfaceHit>> per_side;
+  std::vector<std::vector<float>> per_side_tau;
   arena.execute([&] {
-    if (m_store_point_hits)
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 4), [&](const tbb::blocked_range<std::size_t>& r) {
-        std::vector<Vec3> dirs(static_cast<std::size_t>(rays));
-        std::vector<RTCRayHit> hits;
-        for (std::size_t p = r.begin(); p != r.end(); ++p) gather_hits(impl, m_point_origin[p], m_point_normal[p], rays, point_seed(seed, kStreamSunGather, p), dirs, hits,
-                      [&](std::uint32_t tri, float u, float v, float tau) {
-                        per_point[p].push_back(SurfaceHit{tri, u, v});
-                        if (glass) per_point_tau[p].push_back(tau);
-                      });
-      });
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, per_vertex.size(), 16), [&](const tbb::blocked_range<std::size_t>& r) {
-      std::vector<Vec3> dirs(static_cast<std::size_t>(m_vertex_rays));
+    // The points' hits (stored, or traced once here only to find the sides they lead to).
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 4), [&](const tbb::blocked_range<std::size_t>& r) {
+      std::vector<Vec3> dirs(static_cast<std::size_t>(rays));
       std::vector<RTCRayHit> hits;
-      for (std::size_t v = r.begin(); v != r.end(); ++v)
-        gather_hits(impl, m_vertex_origin[v], m_vertex_normal[v], m_vertex_rays, point_seed(seed, kStreamSunGather + 16, v), dirs,
-                    hits, [&](std::uint32_t tri, float u, float w, float tau) {
-                      per_vertex[v].push_back(SurfaceHit{tri, u, w});
-                      if (glass) per_vertex_tau[v].push_back(tau);
-                    },
-                    &support, v);
+      for (std::size_t p = r.begin(); p != r.end(); ++p)
+        gather_hits(impl, m_point_origin[p], m_point_normal[p], rays, point_seed(seed, kStreamSunGather, p), dirs, hits,
+                    [&](std::uint32_t tri, float u, float v, float tau) {
+                      mark_hit(tri);
+                      if (!m_store_point_hits) return;
+                      per_point[p].push_back(SurfaceHit{tri, u, v});
+                      if (glass) per_point_tau[p].push_back(tau);
+                    });
     });
+    for (int level = 0; bounces >= 2 && level < bounces - 1; ++level) {
+      std::vector<std::uint32_t> frontier;
+      for (std::size_t sd = 0; sd < marks.size(); ++sd)
+        if (marks[sd].load(std::memory_order_relaxed) && m_slot[sd] < 0) {
+          m_slot[sd] = static_cast<std::int32_t>(m_side_of_slot.size());
+          m_side_of_slot.push_back(static_cast<std::uint32_t>(sd));
+          frontier.push_back(static_cast<std::uint32_t>(sd));
+        }
+      if (frontier.empty()) break;
+      const std::size_t first = per_side.size();
+      per_side.resize(first + frontier.size());
+      if (glass) per_side_tau.resize(first + frontier.size());
+      for (std::uint32_t sd : frontier) {
+        const std::size_t v = sd % V;
+        const bool back = sd >= V;
+        // The back side's origin: the front's mirrored through the surface (the tangential step kept).
+        m_vertex_normal.push_back(back ? -front_normal[v] : front_normal[v]);
+        m_vertex_origin.push_back(back ? front_origin[v] - 2.0 * eps * front_normal[v] : front_origin[v]);
+      }
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, frontier.size(), 16), [&](const tbb::blocked_range<std::size_t>& r) {
+        std::vector<Vec3> dirs(static_cast<std::size_t>(m_vertex_rays));
+        std::vector<RTCRayHit> hits;
+        for (std::size_t i = r.begin(); i != r.end(); ++i) {
+          const std::size_t k = first + i;
+          gather_hits(impl, m_vertex_origin[k], m_vertex_normal[k], m_vertex_rays,
+                      point_seed(seed, kStreamSunGather + 16, frontier[i]), dirs, hits,
+                      [&](std::uint32_t tri, float u, float w, float tau) {
+                        mark_hit(tri);
+                        per_side[k].push_back(SurfaceHit{tri, u, w});
+                        if (glass) per_side_tau[k].push_back(tau);
+                      },
+                      &support, frontier[i] % V);
+        }
+      });
+    }
   });
   m_offsets.assign(points.size() + 1, 0);
   for (std::size_t p = 0; p < points.size(); ++p) m_offsets[p + 1] = m_offsets[p] + per_point[p].size();
   m_hits.reserve(m_offsets.back());
   for (auto& v : per_point) m_hits.insert(m_hits.end(), v.begin(), v.end());
   for (auto& v : per_point_tau) m_hit_tau.insert(m_hit_tau.end(), v.begin(), v.end());
-  m_vertex_offsets.assign(per_vertex.size() + 1, 0);
-  for (std::size_t v = 0; v < per_vertex.size(); ++v) m_vertex_offsets[v + 1] = m_vertex_offsets[v] + per_vertex[v].size();
+  m_vertex_offsets.assign(per_side.size() + 1, 0);
+  for (std::size_t v = 0; v < per_side.size(); ++v) m_vertex_offsets[v + 1] = m_vertex_offsets[v] + per_side[v].size();
   m_vertex_hits.reserve(m_vertex_offsets.back());
-  for (auto& v : per_vertex) m_vertex_hits.insert(m_vertex_hits.end(), v.begin(), v.end());
-  for (auto& v : per_vertex_tau) m_vertex_hit_tau.insert(m_vertex_hit_tau.end(), v.begin(), v.end());
+  for (auto& v : per_side) m_vertex_hits.insert(m_vertex_hits.end(), v.begin(), v.end());
+  for (auto& v : per_side_tau) m_vertex_hit_tau.insert(m_vertex_hit_tau.end(), v.begin(), v.end());
 }
 
 void SunBounceGather::evaluate(const Vec3& s, double E_vn_lx, double radius_rad, const SunSettings& settings,
@@ -323,7 +387,7 @@ void SunBounceGather::evaluate(const Vec3& s, double E_vn_lx, double radius_rad,
   const double eps = m_scene->ray_epsilon_m();
   // ρ of a stored vertex hit k, times τ of the panes on the way to it.
   auto vertex_weight = [&](std::size_t k) {
-    const double rho = g.triangle_reflectance[m_vertex_hits[k].triangle];
+    const double rho = g.triangle_reflectance[m_vertex_hits[k].triangle & ~kBackFace];
     return m_vertex_hit_tau.empty() ? rho : rho * static_cast<double>(m_vertex_hit_tau[k]);
   };
   tbb::task_arena arena(resolve_threads(settings.threads));
@@ -389,7 +453,7 @@ void SunBounceGather::evaluate(const Vec3& s, double E_vn_lx, double radius_rad,
           const std::size_t first = m_vertex_offsets[v];
           if (!settings.exact_vertex_hits) {
             for (std::size_t k = 0; k < hits.size(); ++k)
-              sum += vertex_weight(first + k) * interpolate(impl, e_direct, hits[k].triangle, hits[k].u, hits[k].v);
+              sum += vertex_weight(first + k) * interpolate(impl, e_direct, m_slot, hits[k].triangle, hits[k].u, hits[k].v);
           } else {
             direct_at_hits(impl, hits, s, E_vn_lx, eps, b1, b2, cos_r, settings.disc_samples, may_be_lit, lit_hits, traced);
             for (std::size_t k = 0; k < hits.size(); ++k) sum += vertex_weight(first + k) * lit_hits.direct[k];
@@ -404,7 +468,7 @@ void SunBounceGather::evaluate(const Vec3& s, double E_vn_lx, double radius_rad,
             double sum = 0.0;
             for (std::size_t k = m_vertex_offsets[v]; k < m_vertex_offsets[v + 1]; ++k) {
               const SurfaceHit& h = m_vertex_hits[k];
-              sum += vertex_weight(k) * interpolate(impl, e_prev, h.triangle, h.u, h.v);
+              sum += vertex_weight(k) * interpolate(impl, e_prev, m_slot, h.triangle, h.u, h.v);
             }
             e_next[v] = sum * inv_nv;
           }
@@ -441,8 +505,8 @@ void SunBounceGather::evaluate(const Vec3& s, double E_vn_lx, double radius_rad,
         double sum = 0.0;
         for (std::size_t k = 0; k < hits.size(); ++k) {
           const SurfaceHit& h = hits[k];
-          const double e = (m_bounces >= 2 ? interpolate(impl, e_ind, h.triangle, h.u, h.v) : 0.0) + lit_hits.direct[k];
-          sum += g.triangle_reflectance[h.triangle] * (tau ? static_cast<double>(tau[k]) : 1.0) * e;
+          const double e = (m_bounces >= 2 ? interpolate(impl, e_ind, m_slot, h.triangle, h.u, h.v) : 0.0) + lit_hits.direct[k];
+          sum += g.triangle_reflectance[h.triangle & ~kBackFace] * (tau ? static_cast<double>(tau[k]) : 1.0) * e;
         }
         out[p] = sum * inv_n;
       }

@@ -88,7 +88,14 @@ struct Points {
   std::vector<int> point_rays;  // per point instead, when not empty (VertexRayFalloff)
   std::size_t index_offset = 0;
   std::vector<std::uint32_t> order;
-  std::optional<VertexSupport> support;  // mesh vertices: each ray starts in the vertex's support (φ_v)
+  const VertexSupport* support = nullptr;  // mesh vertex sides: each ray starts in the vertex's support (φ_v)
+  // Mesh vertex sides (compute_transfer): the side of each point, s < V the front of vertex s (the side its
+  // normal points to), s ≥ V the back of vertex s − V; seeds follow the side, so a side's rays do not depend
+  // on which other sides are computed.
+  std::vector<std::uint32_t> side;
+  std::size_t vertices = 0;
+  std::uint64_t seed_index(std::size_t p) const { return side.empty() ? index_offset + p : side[p]; }
+  std::size_t vertex_of(std::size_t p) const { return side.empty() ? p : side[p] % vertices; }
 };
 
 // Directions of one point (or one normal class in the shared mode) with what every estimator needs of them.
@@ -238,7 +245,18 @@ struct PassSpec {
   std::vector<double>* gather_out = nullptr;           // gathered rows (points × row)
   std::vector<GatherList>* store_gathers = nullptr;    // keep each point's merged gather
   const std::vector<GatherList>* stored_gathers = nullptr;  // gather from these instead of tracing
+  std::vector<std::atomic<std::uint8_t>>* marks = nullptr;  // set marks[side] for every side a gather meets
+  const std::vector<std::int32_t>* side_slot = nullptr;     // traced gathers: side → row of gather_source
 };
+
+// Gather lists hold vertex sides while they are traced; the rows are per computed side (slot): entries of
+// sides that were not computed (−1) are dropped (they carry light only beyond the bounces asked for).
+void remap(GatherList& g, const std::vector<std::int32_t>& slot) {
+  std::size_t n = 0;
+  for (const GatherEntry& e : g)
+    if (slot[e.vertex] >= 0) g[n++] = {static_cast<std::uint32_t>(slot[e.vertex]), e.weight};
+  g.resize(n);
+}
 
 class Tracer {
  public:
@@ -660,7 +678,7 @@ class Tracer {
         if (m_coarse) t.coarse[k] = m_coarse->index(d);
       }
     };
-    const DirectionChoice ch = choose_directions(m_s, pts.stream, pts.index_offset + p, n);
+    const DirectionChoice ch = choose_directions(m_s, pts.stream, pts.seed_index(p), n);
     if (ch.set >= 0) {
       const SetKey key{NormalKey{n.x, n.y, n.z}, ch.set, N};
       auto it = sc.shared.find(key);
@@ -716,10 +734,12 @@ class Tracer {
     return best;
   }
 
-  // Merges the reflecting hits of a point into a gather list (the vertices of the hit triangles).
+  // Merges the reflecting hits of a point into a gather list (the vertex sides of the hit triangles: the
+  // side of each vertex the ray arrives at; a one-sided triangle's back face reflects nothing).
   void merge_hits(Scratch& sc, const DirectionTable& t, std::size_t M, double invN) {
     const auto& g = m_impl.geometry;
-    if (sc.merge_weight.size() < g.positions.size()) sc.merge_weight.assign(g.positions.size(), 0.0);
+    const std::size_t V = g.positions.size();
+    if (sc.merge_weight.size() < 2 * V) sc.merge_weight.assign(2 * V, 0.0);
     sc.merge_order.clear();
     auto add = [&](std::uint32_t v, double w) {
       if (sc.merge_weight[v] == 0.0) sc.merge_order.push_back(v);
@@ -731,13 +751,19 @@ class Tracer {
       const std::size_t k = sc.ray_dir[j];
       const std::size_t tri = m_impl.triangle_of(h.primID);
       const double rho = g.triangle_reflectance[tri] * (m_impl.glass ? sc.tau[k] : 1.0);  // × τ of panes on the way
-      if (rho <= 0.0 || glm::dot(t.dirs[k], m_impl.face_normal[tri]) >= 0.0) continue;  // black / back face
+      const Vec3& fn = m_impl.face_normal[tri];
+      const bool front = glm::dot(t.dirs[k], fn) < 0.0;
+      if (rho <= 0.0 || (!front && !g.is_two_sided(tri))) continue;  // black / one-sided back face
       const double u = static_cast<double>(h.u), v = static_cast<double>(h.v), w = 1.0 - u - v;
       const auto& vi = g.triangles[tri];
+      // The side of vertex x the ray meets: its front when its normal is on the face side the ray arrives at.
+      auto side = [&](std::uint32_t x) {
+        return (glm::dot(fn, g.normals[x]) >= 0.0) == front ? x : static_cast<std::uint32_t>(x + V);
+      };
       // A zero barycentric weight adds nothing; a vertex whose weights sum to exactly 0 is simply dropped.
-      if (w > 0.0) add(vi[0], rho * w * invN);
-      if (u > 0.0) add(vi[1], rho * u * invN);
-      if (v > 0.0) add(vi[2], rho * v * invN);
+      if (w > 0.0) add(side(vi[0]), rho * w * invN);
+      if (u > 0.0) add(side(vi[1]), rho * u * invN);
+      if (v > 0.0) add(side(vi[2]), rho * v * invN);
     }
     sc.gather_list.clear();
     for (std::uint32_t v : sc.merge_order) {
@@ -796,12 +822,12 @@ class Tracer {
     sc.ray_dir.clear();
     const bool inside = m_impl.contains(o);
     // Mesh vertices: ray k starts at its own point of the vertex's support (ray_scene_impl.hpp).
-    const bool spread = pts.support.has_value();
+    const bool spread = pts.support != nullptr;
     if (spread) {
       sc.origins.resize(N);
-      const std::uint64_t h = point_seed(m_s.seed, pts.stream + 64, pts.index_offset + p);
+      const std::uint64_t h = point_seed(m_s.seed, pts.stream + 64, pts.seed_index(p));
       for (std::size_t k = 0; k < N; ++k)
-        sc.origins[k] = support_origin(m_impl.geometry, m_impl.face_normal, *pts.support, p, n, m_impl.epsilon_m,
+        sc.origins[k] = support_origin(m_impl.geometry, m_impl.face_normal, *pts.support, pts.vertex_of(p), n, m_impl.epsilon_m,
                                        splitmix64(h ^ static_cast<std::uint64_t>(k)));
     }
     auto origin_of = [&](std::size_t k) -> const Vec3& { return spread ? sc.origins[k] : o; };
@@ -845,7 +871,12 @@ class Tracer {
         for (std::size_t j = 0; j < M; ++j) sc.tau[sc.ray_dir[j]] = m_impl.pane_transmittance(sc.hits[j].ray);
       }
       merge_hits(sc, t, M, invN);
-      if (gout) accumulate(sc.gather_list, *spec.gather_source, gout);
+      if (spec.marks)
+        for (const GatherEntry& e : sc.gather_list) (*spec.marks)[e.vertex].store(1, std::memory_order_relaxed);
+      if (gout) {
+        if (spec.side_slot) remap(sc.gather_list, *spec.side_slot);
+        accumulate(sc.gather_list, *spec.gather_source, gout);
+      }
       if (spec.store_gathers) (*spec.store_gathers)[p] = sc.gather_list;
     }
     if (!need_direct) return;
@@ -956,40 +987,64 @@ Points make_sensor_points(const RayScene& scene, std::span<const SamplePoint> se
   return pts;
 }
 
-Points make_vertex_points(const RayScene& scene, const TransferSettings& s) {
+// The longest incident edge of every vertex (opaque triangles; 0 for vertices of panes only).
+std::vector<double> longest_incident_edge(const SceneGeometry& g) {
+  std::vector<double> edge(g.positions.size(), 0.0);
+  for (std::size_t t = 0; t < g.triangles.size(); ++t) {
+    if (g.is_glazing(t)) continue;
+    const auto& tri = g.triangles[t];
+    for (std::size_t k = 0; k < 3; ++k) {
+      const std::uint32_t a = tri[k], b = tri[(k + 1) % 3];
+      const double e = glm::length(g.positions[a] - g.positions[b]);
+      edge[a] = std::max(edge[a], e);
+      edge[b] = std::max(edge[b], e);
+    }
+  }
+  return edge;
+}
+
+// Rays per mesh vertex: s.rays, or fewer far from the focus box (VertexRayFalloff); empty = s.rays for all.
+std::vector<int> vertex_ray_counts(const SceneGeometry& g, const TransferSettings& s) {
+  const VertexRayFalloff& f = s.vertex_ray_falloff;
+  if (!(f.angle_rad > 0.0) || f.focus_lo.x > f.focus_hi.x || f.focus_lo.y > f.focus_hi.y || f.focus_lo.z > f.focus_hi.z)
+    return {};
+  const std::vector<double> edge = longest_incident_edge(g);
+  std::vector<int> rays(g.positions.size(), s.rays);
+  for (std::size_t v = 0; v < g.positions.size(); ++v) {
+    const Vec3& x = g.positions[v];
+    const Vec3 gap = glm::max(Vec3(0.0), glm::max(x - f.focus_hi, f.focus_lo - x));
+    const double target = std::max(f.max_edge_m, f.angle_rad * glm::length(gap));
+    const double share = std::min(1.0, std::pow(std::max(edge[v], f.max_edge_m) / target, 2.0));
+    int n = s.rays;
+    while (n > f.min_rays && n > share * s.rays) n /= 2;  // a power-of-two fraction (few direction tables)
+    rays[v] = std::max(std::min(f.min_rays, s.rays), n);
+  }
+  return rays;
+}
+
+// The mesh vertex sides `sides` as points (origins and normals of the fronts; a back side has the negated
+// normal and its origins lift to the other side of the surface, support_origin).
+Points make_side_points(const std::vector<Vec3>& origin, const std::vector<Vec3>& normal, const VertexSupport& support,
+                        const std::vector<int>& vertex_rays, const TransferSettings& s,
+                        const std::vector<std::uint32_t>& sides) {
   Points pts;
   pts.stream = kStreamVertices;
   pts.rays = s.rays;
-  vertex_ray_origins(scene, pts.origin, pts.normal);
-  const VertexRayFalloff& f = s.vertex_ray_falloff;
-  if (f.angle_rad > 0.0 && f.focus_lo.x <= f.focus_hi.x && f.focus_lo.y <= f.focus_hi.y && f.focus_lo.z <= f.focus_hi.z) {
-    const auto& g = scene.geometry();
-    std::vector<double> edge(g.positions.size(), 0.0);  // longest incident edge of each vertex
-    for (std::size_t t = 0; t < g.triangles.size(); ++t) {
-      if (g.is_glazing(t)) continue;
-      const auto& tri = g.triangles[t];
-      for (int k = 0; k < 3; ++k) {
-        const double e = glm::length(g.positions[tri[static_cast<std::size_t>(k)]] - g.positions[tri[static_cast<std::size_t>((k + 1) % 3)]]);
-        for (int j : {k, (k + 1) % 3}) edge[tri[static_cast<std::size_t>(j)]] = std::max(edge[tri[static_cast<std::size_t>(j)]], e);
-      }
-    }
-    pts.point_rays.assign(g.positions.size(), s.rays);
-    for (std::size_t v = 0; v < g.positions.size(); ++v) {
-      const Vec3& x = g.positions[v];
-      const Vec3 gap = glm::max(Vec3(0.0), glm::max(x - f.focus_hi, f.focus_lo - x));
-      const double target = std::max(f.max_edge_m, f.angle_rad * glm::length(gap));
-      const double share = std::min(1.0, std::pow(std::max(edge[v], f.max_edge_m) / target, 2.0));
-      int n = s.rays;
-      while (n > f.min_rays && n > share * s.rays) n /= 2;  // a power-of-two fraction (few direction tables)
-      pts.point_rays[v] = std::max(std::min(f.min_rays, s.rays), n);
-    }
+  pts.support = &support;
+  pts.vertices = origin.size();
+  pts.side = sides;
+  const std::size_t V = origin.size();
+  for (std::uint32_t sd : sides) {
+    const std::size_t v = sd % V;
+    const bool back = sd >= V;
+    pts.normal.push_back(back ? -normal[v] : normal[v]);
+    pts.origin.push_back(origin[v]);  // (only the open-point test reads it; the rays start over the support)
+    if (!vertex_rays.empty()) pts.point_rays.push_back(vertex_rays[v]);
   }
-  pts.support = vertex_support(scene.geometry());
   pts.order = morton_order(pts.origin);
   return pts;
 }
 
-// Sparse rows (patch, value) per point → PatchField.
 PatchField to_patch_field(int subdivision, int group,
                           const std::vector<std::vector<std::pair<std::uint32_t, double>>>& rows) {
   PatchField f;
@@ -1061,6 +1116,73 @@ VertexSupport vertex_support(const SceneGeometry& g) {
     if (vs.offsets[v + 1] > vs.offsets[v]) vs.cdf[vs.offsets[v + 1] - 1] = 1.0;
   }
   return vs;
+}
+
+void prune_hidden_support(const RayScene& scene, const std::vector<Vec3>& origin, const std::vector<Vec3>& normal,
+                          VertexSupport& vs) {
+  const RayScene::Impl& impl = scene.impl();
+  const auto& g = impl.geometry;
+  if (!impl.scene) return;
+  const double eps = impl.epsilon_m;
+  const std::size_t nv = g.positions.size();
+  std::vector<std::uint8_t> keep(vs.triangle.size(), 1);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 1024), [&](const tbb::blocked_range<std::size_t>& r) {
+    std::vector<RTCRay> rays;
+    std::vector<std::uint32_t> which;
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    for (std::size_t v = r.begin(); v != r.end(); ++v) {
+      const std::uint32_t b = vs.offsets[v], e = vs.offsets[v + 1];
+      if (e - b < 2) continue;
+      rays.clear();
+      which.clear();
+      for (std::uint32_t k = b; k < e; ++k) {
+        const auto& tri = g.triangles[vs.triangle[k]];
+        const Vec3& fn = impl.face_normal[vs.triangle[k]];
+        const Vec3 c = (g.positions[tri[0]] + g.positions[tri[1]] + g.positions[tri[2]]) / 3.0 +
+                       eps * (glm::dot(fn, normal[v]) >= 0.0 ? fn : -fn);
+        const Vec3 d = c - origin[v];
+        const double len = glm::length(d);
+        if (!(len > 2.0 * eps)) continue;
+        RTCRay ray;
+        set_ray(ray, origin[v], d / len, static_cast<float>(len));
+        rays.push_back(ray);
+        which.push_back(k);
+      }
+      if (rays.empty()) continue;
+      rtcOccluded1M(impl.scene, &ctx, rays.data(), static_cast<unsigned>(rays.size()), sizeof(RTCRay));
+      std::size_t hidden = 0;
+      for (const RTCRay& ray : rays) hidden += ray.tfar < 0.0f ? 1 : 0;
+      if (hidden == 0 || hidden == e - b) continue;  // all visible, or nothing left to keep: as it is
+      for (std::size_t j = 0; j < rays.size(); ++j)
+        if (rays[j].tfar < 0.0f) keep[which[j]] = 0;
+    }
+  });
+  // Rebuild the cumulative area fractions over the kept triangles (a removed one gets a zero share).
+  for (std::size_t v = 0; v < nv; ++v) {
+    const std::uint32_t b = vs.offsets[v], e = vs.offsets[v + 1];
+    bool any_removed = false;
+    for (std::uint32_t k = b; k < e; ++k) any_removed = any_removed || !keep[k];
+    if (!any_removed) continue;
+    double total = 0.0, prev = 0.0;
+    std::vector<double> area(e - b);
+    for (std::uint32_t k = b; k < e; ++k) {
+      area[k - b] = vs.cdf[k] - prev;  // the area share it had
+      prev = vs.cdf[k];
+      if (keep[k]) total += area[k - b];
+    }
+    if (!(total > 0.0)) continue;
+    double acc = 0.0;
+    for (std::uint32_t k = b; k < e; ++k) {
+      if (keep[k]) acc += area[k - b] / total;
+      vs.cdf[k] = acc;
+    }
+    for (std::uint32_t k = e; k-- > b;)
+      if (keep[k]) {
+        vs.cdf[k] = 1.0;
+        break;
+      }
+  }
 }
 
 Vec3 support_origin(const SceneGeometry& g, const std::vector<Vec3>& face_normal, const VertexSupport& vs,
@@ -1155,50 +1277,118 @@ TransferResult compute_transfer(const RayScene& scene, std::span<const SamplePoi
   TransferSettings s = settings;
   if (bounces == 0) s.bounce_sky_patches = 0;  // nothing interreflected to put on patches
   const bool need_vertices = bounces > 0 || s.vertex_output;
-  // Jacobi passes over the vertices: X_j = X_{j−1} + G Δ_{j−1} holds j bounces; the sensors gather from
+  // Jacobi passes over the vertex sides: X_j = X_{j−1} + G Δ_{j−1} holds j bounces; the sensors gather from
   // X_{k−1} (their own gather is the k-th bounce), the vertex output is X_k.
   const int passes_for_sensors = bounces > 0 ? bounces - 1 : 0;
   const int passes = s.vertex_output ? bounces : passes_for_sensors;
   const Points sp = make_sensor_points(scene, sensors, s);
-  Points vp;
-  if (need_vertices) vp = make_vertex_points(scene, s);
-  const std::size_t S = sp.origin.size(), V = vp.origin.size();
+  const std::size_t S = sp.origin.size();
+  const auto& geom = scene.geometry();
+  const std::size_t V = need_vertices ? geom.positions.size() : 0;
+  std::vector<Vec3> v_origin, v_normal;
+  VertexSupport support;
+  std::vector<int> vertex_rays;
+  if (need_vertices) {
+    vertex_ray_origins(scene, v_origin, v_normal);
+    support = vertex_support(geom);
+    prune_hidden_support(scene, v_origin, v_normal, support);
+    vertex_rays = vertex_ray_counts(geom, s);
+  }
   st.sensor_points = S;
-  st.vertex_points = V;
   const double entry_bytes = static_cast<double>(sizeof(GatherEntry));
-  double vertex_rays = static_cast<double>(V) * s.rays;
-  if (!vp.point_rays.empty()) vertex_rays = std::accumulate(vp.point_rays.begin(), vp.point_rays.end(), 0.0);
-  const bool store = bounces > 0 && 3.0 * vertex_rays * entry_bytes <= static_cast<double>(s.gather_memory_limit_bytes);
+  double rays_per_vertex = s.rays;
+  if (!vertex_rays.empty() && V > 0)
+    rays_per_vertex = std::accumulate(vertex_rays.begin(), vertex_rays.end(), 0.0) / static_cast<double>(V);
+  // Stored while (an upper bound of) the gathers of every side that may be computed fit the memory limit.
+  const bool store = bounces > 0 && 3.0 * static_cast<double>(V) * rays_per_vertex * entry_bytes <=
+                                        static_cast<double>(s.gather_memory_limit_bytes);
+  const double sensor_rays = s.sensor_rays > 0 ? s.sensor_rays : s.rays;
+  // The sensors' gathers are traced first (they decide which vertex sides are computed) and kept for the
+  // final gather while ~one entry per ray fits half the limit (merged lists hold fewer: several rays
+  // meet the same vertex side); otherwise they are traced again at the end (same rays, same numbers).
+  const bool store_sensors = bounces > 0 && static_cast<double>(S) * sensor_rays * entry_bytes <=
+                                                0.5 * static_cast<double>(s.gather_memory_limit_bytes);
   st.gathers_stored = store;
-  const double total_work = static_cast<double>(S) + static_cast<double>(V) * (1.0 + passes);
+  const double total_work = static_cast<double>(S) * (bounces > 0 && !store_sensors ? 2.0 : 1.0) +
+                            static_cast<double>(V) * (1.0 + passes);
   std::atomic<bool> cancel{false};
   tbb::task_arena arena(threads);
   arena.execute([&] {
     Tracer tracer(scene, s, cancel, progress, total_work);
     const std::size_t R = tracer.row_size(), K = tracer.coarse_count();
-    std::vector<double> X, delta, next, X_sensors;
-    std::vector<GatherList> gathers(store ? V : 0);
-    if (need_vertices) {
-      X.assign(V * R, 0.0);
+    TransferField direct(s.bands, S);
+    std::vector<std::vector<std::pair<std::uint32_t, double>>> fine_rows(s.sky_patches > 0 ? S : 0);
+
+    // Which vertex sides to compute: those the sensors' gathers meet, then those their gathers meet, ...
+    // (bounces levels: a side h gathers from the sensors carries light to them only through its first
+    // k − h bounces), and every front when the vertex output is asked. Sides are computed level by level in
+    // side order, so the set and every number are independent of the thread count; sides no sensor can
+    // reach (the outside of a closed room, the back of a one-sided wall) cost nothing.
+    std::vector<std::int32_t> slot(2 * V, -1);
+    std::vector<std::uint32_t> side_of_slot;
+    std::vector<std::atomic<std::uint8_t>> marks(2 * V);
+    for (auto& m : marks) m.store(0, std::memory_order_relaxed);
+    std::vector<GatherList> sensor_gathers(store_sensors ? S : 0);
+    if (bounces > 0) {
+      PassSpec spec;
+      spec.trace_hits = true;
+      spec.marks = &marks;
+      if (store_sensors) {  // this pass is the sensors' pass: direct light and the stored gathers
+        spec.direct_sh = true;
+        spec.direct_fine = s.sky_patches > 0;
+        spec.store_gathers = &sensor_gathers;
+      }
+      tracer.run(sp, spec, store_sensors ? &direct : nullptr, store_sensors ? &fine_rows : nullptr, nullptr);
+    }
+    if (s.vertex_output)
+      for (std::size_t v = 0; v < V; ++v) marks[v].store(1, std::memory_order_relaxed);
+    std::vector<double> X;  // rows per computed side (slot)
+    std::vector<GatherList> gathers;
+    for (int level = 0; need_vertices && level <= bounces; ++level) {
+      std::vector<std::uint32_t> frontier;
+      for (std::size_t sd = 0; sd < 2 * V; ++sd)
+        if (marks[sd].load(std::memory_order_relaxed) && slot[sd] < 0) {
+          slot[sd] = static_cast<std::int32_t>(side_of_slot.size());
+          side_of_slot.push_back(static_cast<std::uint32_t>(sd));
+          frontier.push_back(static_cast<std::uint32_t>(sd));
+        }
+      if (frontier.empty()) break;
+      const Points vp = make_side_points(v_origin, v_normal, support, vertex_rays, s, frontier);
+      std::vector<double> rows(frontier.size() * R, 0.0);
+      std::vector<GatherList> lists(store ? frontier.size() : 0);
       PassSpec spec;
       spec.trace_hits = bounces > 0;
       spec.direct_rows = true;
-      spec.store_gathers = store ? &gathers : nullptr;
-      tracer.run(vp, spec, nullptr, nullptr, &X);
-      for (const auto& g : gathers) st.gather_entries += g.size();
+      spec.store_gathers = store ? &lists : nullptr;
+      spec.marks = bounces > 0 ? &marks : nullptr;
+      tracer.run(vp, spec, nullptr, nullptr, &rows);
+      X.insert(X.end(), rows.begin(), rows.end());
+      for (auto& g : lists) gathers.push_back(std::move(g));
     }
+    const std::size_t A = side_of_slot.size();
+    st.vertex_points = A;
+    if (store)
+      for (auto& g : gathers) {
+        remap(g, slot);
+        st.gather_entries += g.size();
+      }
+    for (auto& g : sensor_gathers) remap(g, slot);
+
+    std::vector<double> delta = X, next, X_sensors;
     if (bounces > 0 && passes_for_sensors == 0) X_sensors = X;
-    delta = X;
+    std::optional<Points> all_sides;  // for re-traced gathers
+    if (!store && passes > 0) all_sides.emplace(make_side_points(v_origin, v_normal, support, vertex_rays, s, side_of_slot));
     for (int pass = 1; pass <= passes; ++pass) {
       if (store) {
         tracer.apply_stored(gathers, delta, next);
       } else {
-        next.assign(V * R, 0.0);
+        next.assign(A * R, 0.0);
         PassSpec spec;
         spec.trace_hits = true;
         spec.gather_source = &delta;
         spec.gather_out = &next;
-        tracer.run(vp, spec, nullptr, nullptr, nullptr);
+        spec.side_slot = &slot;
+        tracer.run(*all_sides, spec, nullptr, nullptr, nullptr);
       }
       for (std::size_t i = 0; i < X.size(); ++i) X[i] += next[i];
       std::swap(delta, next);
@@ -1206,19 +1396,26 @@ TransferResult compute_transfer(const RayScene& scene, std::span<const SamplePoi
       if (pass == passes_for_sensors) X_sensors = X;
     }
     // The sensors: direct light from their own rays; with bounces, the gather of X_{k−1} from the same rays.
-    TransferField direct(s.bands, S);
-    std::vector<std::vector<std::pair<std::uint32_t, double>>> fine_rows(s.sky_patches > 0 ? S : 0);
     std::vector<double> gathered;
-    PassSpec spec;
-    spec.trace_hits = bounces > 0;
-    spec.direct_sh = true;
-    spec.direct_fine = s.sky_patches > 0;
-    if (bounces > 0) {
-      gathered.assign(S * R, 0.0);
+    if (bounces > 0) gathered.assign(S * R, 0.0);
+    if (bounces > 0 && store_sensors) {
+      PassSpec spec;
+      spec.stored_gathers = &sensor_gathers;
       spec.gather_source = &X_sensors;
       spec.gather_out = &gathered;
+      tracer.run(sp, spec, nullptr, nullptr, nullptr);
+    } else {
+      PassSpec spec;
+      spec.trace_hits = bounces > 0;
+      spec.direct_sh = true;
+      spec.direct_fine = s.sky_patches > 0;
+      if (bounces > 0) {
+        spec.gather_source = &X_sensors;
+        spec.gather_out = &gathered;
+        spec.side_slot = &slot;
+      }
+      tracer.run(sp, spec, &direct, &fine_rows, nullptr);
     }
-    tracer.run(sp, spec, &direct, &fine_rows, nullptr);
     if (bounces > 0) {
       split_rows(gathered, S, s.bands, K, s.bounce_sky_patches, s.bounce_sky_patch_group, res.sensors_interreflected,
                  K ? &res.sensors_interreflected_patches : nullptr);
@@ -1230,7 +1427,13 @@ TransferResult compute_transfer(const RayScene& scene, std::span<const SamplePoi
     }
     if (s.direct_output) res.sensors_direct = std::move(direct);
     if (s.sky_patches > 0) res.sensors_direct_patches = to_patch_field(s.sky_patches, 1, fine_rows);
-    if (s.vertex_output) split_rows(X, V, s.bands, K, 0, 1, res.vertices, nullptr);
+    if (s.vertex_output) {
+      std::vector<double> fronts(V * R);  // every front was computed (seeded above)
+      for (std::size_t v = 0; v < V; ++v)
+        std::copy_n(X.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(slot[v]) * R), R,
+                    fronts.begin() + static_cast<std::ptrdiff_t>(v * R));
+      split_rows(fronts, V, s.bands, K, 0, 1, res.vertices, nullptr);
+    }
     tracer.add_stats(st);
   });
   st.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

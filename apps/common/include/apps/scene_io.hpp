@@ -45,6 +45,12 @@ struct Bounds {
   dl::Vec3 size() const { return empty() ? dl::Vec3(0.0) : hi - lo; }
 };
 
+/// Which faces of opaque surfaces reflect in the simulation (--sides): both (Radiance's convention, the
+/// default: exported models have inconsistent normals), as each material's double_sided says (glTF
+/// doubleSided; OBJ has no sidedness: both), or only the front (the side of the normal / the winding).
+enum class SurfaceSides { Two, File, One };
+SurfaceSides parse_surface_sides(std::string_view text);  ///< "two", "file", "one"; InvalidArgument otherwise
+
 /// The optical data of one triangle, for the physics (see apps/materials.hpp for the meaning).
 struct TriangleOptics {
   MaterialKind kind = MaterialKind::Opaque;
@@ -66,6 +72,8 @@ struct Mesh {
   std::vector<std::string> objects;
   /// The angular transmittance of the glass materials (SceneLoadOptions::glass_model).
   dl::GlazingModel glass_model = dl::GlazingModel::Fresnel;
+  /// Which faces reflect (SceneLoadOptions::sides).
+  SurfaceSides sides = SurfaceSides::Two;
 
   /// ρ of every triangle (materials[triangle_material[t]].reflectance; 0 without a material).
   std::vector<double> triangle_reflectances() const;
@@ -82,6 +90,7 @@ struct Mesh {
   /// The ray-tracing view of this mesh for daylight::transfer: positions, normals, triangles, per-triangle
   /// ρ, and one pane (dl::Glazing: glass_model, τ_n = transmittance, n = ior) per glass material used.
   /// Translucent materials are opaque here (diffuse transmission is not simulated; load_scene warns).
+  /// Sidedness (triangle_one_sided) as `sides` says.
   dl::SceneGeometry geometry() const;
 };
 
@@ -104,6 +113,7 @@ struct SceneLoadOptions {
   double default_reflectance = kDefaultReflectance;
   /// Angular transmittance model of every glass material (--glass-model).
   dl::GlazingModel glass_model = dl::GlazingModel::Fresnel;
+  SurfaceSides sides = SurfaceSides::Two;  ///< --sides
 };
 
 struct SceneLoadReport {

@@ -2,7 +2,7 @@
 // The scene and sensor options shared by every program that loads a scene (study, transfer, render, view,
 // animate) — one vocabulary, one default each:
 //   SCENE (positional; --scene FILE is the same option)  --up auto|y|z  --north DEG  --units m|cm|mm|in|ft
-//   --materials FILE.csv  --glass-model fresnel|tregenza-sharples
+//   --materials FILE.csv  --glass-model fresnel|tregenza-sharples  --sides two|file|one
 //   --sensors FILE.csv | --grid-surface NAME | --grid-rect X0,Y0,X1,Y1   [--grid-height M] [--grid-spacing M]
 
 #include <string>
@@ -24,6 +24,7 @@ struct SceneFrameOptions {
   std::string units = "m";    ///< length unit of the scene file: m, cm, mm, in, ft
   std::string materials;      ///< materials table CSV (empty = none)
   std::string glass_model = "fresnel";  ///< angular transmittance of glass materials (dl::GlazingModel)
+  std::string sides = "two";            ///< which faces reflect: two, file, one (apps::SurfaceSides)
   void add_to(CLI::App& app);
   /// Throws dl::InvalidArgument naming the option, the value and the valid values/range (and when no
   /// scene is given).
@@ -41,7 +42,7 @@ struct SceneFrameOptions {
   /// box (metres, world frame) on stderr. Call it once every input is read, so that bad input still gives
   /// exactly one line on stderr.
   void print_summary(const Mesh& mesh, const SceneLoadReport& report, bool quiet) const;
-  /// {"file", "up", "up_option", "north_deg", "units", "materials_table", "glass_model", "bounding_box_m": {"min", "max", "size"}}.
+  /// {"file", "up", "up_option", "north_deg", "units", "materials_table", "glass_model", "sides", "bounding_box_m": {"min", "max", "size"}}.
   nlohmann::ordered_json summary_json(const Mesh& mesh) const;
 
  private:

@@ -17,10 +17,13 @@
 // Interreflection (Jacobi iteration over the mesh vertices): the light reaching p after one more bounce is
 // (1/N) Σ_hits ρ_t T^(b−1)(hit), T at the hit barycentrically interpolated from the hit triangle's
 // vertices. So vertex transfer is computed whenever bounces > 0, even when only sensors are asked for
-// (sensors gather once from the vertices' (k−1)-bounce transfer). Back faces occlude but reflect nothing
-// (surfaces are one-sided, their front given by the counter-clockwise winding / the file's normal side);
-// the brute-force reference follows the same rule. Vertex density limits the accuracy of the bounce:
-// refine_geometry() subdivides large triangles.
+// (sensors gather once from the vertices' (k−1)-bounce transfer). Surfaces reflect on both faces unless
+// SceneGeometry::triangle_one_sided says otherwise (then the back face occludes but is black): every mesh
+// vertex has two sides with their own state, the front (where its normal points) and the back, and a hit
+// gathers from the side the ray arrives at — so a wall whose normal points the wrong way reflects as well
+// as one that is right. Only the sides the sensors' gathers reach (within the bounces) are computed: the
+// outside of a closed room costs nothing. The brute-force reference follows the same rules. Vertex density
+// limits the accuracy of the bounce: refine_geometry() subdivides large triangles.
 //
 // Ray origins: offset by ε = 2·10⁻⁵ × max(scene extent, largest |coordinate|, 1 m) along the point's
 // normal, and for mesh vertices by ε also toward the centroid of their incident triangles (a vertex on
@@ -64,8 +67,12 @@ struct SceneGeometry {
   std::vector<double> triangle_reflectance;
   std::vector<Glazing> glazings;
   std::vector<std::int32_t> triangle_glazing;  ///< empty, or one per triangle: index into glazings, −1 opaque
+  /// Sidedness: empty = every opaque triangle reflects on both faces (Radiance's convention, the default);
+  /// else one flag per triangle, 1 = one-sided (its back face, against the winding, is black).
+  std::vector<std::uint8_t> triangle_one_sided;
 
   bool is_glazing(std::size_t t) const { return !triangle_glazing.empty() && triangle_glazing[t] >= 0; }
+  bool is_two_sided(std::size_t t) const { return triangle_one_sided.empty() || triangle_one_sided[t] == 0; }
 };
 
 /// Subdivides every triangle whose longest edge exceeds max_edge_m into m² similar triangles
@@ -339,7 +346,7 @@ class SunBounceGather {
 
  private:
   struct SurfaceHit {  // position, face normal and reflectance follow from the triangle
-    std::uint32_t triangle;
+    std::uint32_t triangle;  // top bit: the hit is on its back face
     float u, v;
   };
   const RayScene* m_scene;
@@ -351,7 +358,11 @@ class SunBounceGather {
   bool m_store_point_hits = true;
   std::uint64_t m_seed = 0;
   std::vector<Vec3> m_point_origin, m_point_normal;
+  // Vertex sides computed (slots): origin, normal and stored hits per slot; m_slot maps side (s < V front
+  // of vertex s, s ≥ V back of vertex s − V) → slot, −1 where not computed.
   std::vector<Vec3> m_vertex_origin, m_vertex_normal;
+  std::vector<std::int32_t> m_slot;
+  std::vector<std::uint32_t> m_side_of_slot;
   std::vector<std::size_t> m_vertex_offsets;
   std::vector<SurfaceHit> m_vertex_hits;
   std::vector<float> m_hit_tau, m_vertex_hit_tau;  // τ of the panes on the way to each hit (glazed scenes only)
