@@ -201,10 +201,12 @@ int run(Options o) {
 
   // ---- Transfer (cached) --------------------------------------------------------------------------------
   // Simulate only what the sky calls for: sky-patch coefficients unless the sky given is represented within
-  // the target by SH (without a sky — a transfer file for later skies — they are computed, unless --sky-basis sh).
+  // the target by SH. A transfer file (--out, shards) is for later skies: it has them (unless --sky-basis
+  // sh), so that shards, their merge and a later run with any sky share one key.
   const dl::SkyBasisProjector basis(settings.basis_settings());
   const bool patches = settings.sky_basis == dl::SkyBasisMode::Patches ||
-                       (settings.sky_basis == dl::SkyBasisMode::Automatic && (!sky || !basis.sh_meets_target(*sky)));
+                       (settings.sky_basis == dl::SkyBasisMode::Automatic &&
+                        (!sky || !o.out.empty() || !basis.sh_meets_target(*sky)));
   const std::uint64_t key = apps::transfer_key(mesh, sensors, settings_text(o, patches));
   apps::TransferFile file;
   bool have = false;
