@@ -263,6 +263,9 @@ class PrtScene {
           out.triangles.push_back({vertex(c[0].p, c[0].n), vertex(c[1].p, c[1].n), vertex(c[2].p, c[2].n)});
           out.triangle_reflectance.push_back(g.triangle_reflectance[t]);
           if (!g.triangle_glazing.empty()) out.triangle_glazing.push_back(g.triangle_glazing[t]);
+          if (!g.triangle_one_sided.empty()) out.triangle_one_sided.push_back(g.triangle_one_sided[t]);
+          if (!g.triangle_diffuse_transmittance.empty())
+            out.triangle_diffuse_transmittance.push_back(g.triangle_diffuse_transmittance[t]);
           continue;
         }
         const Corner& a = c[static_cast<std::size_t>(longest)];
@@ -315,6 +318,8 @@ class PrtScene {
     out.triangle_reflectance = g.triangle_reflectance;
     out.glazings = g.glazings;
     out.triangle_glazing = g.triangle_glazing;
+    out.triangle_one_sided = g.triangle_one_sided;
+    out.triangle_diffuse_transmittance = g.triangle_diffuse_transmittance;
     std::unordered_map<std::uint64_t, std::uint32_t> index;
     std::vector<double> distinct;  // reflectance values, by id
     std::unordered_map<double, std::uint32_t> rho_id;

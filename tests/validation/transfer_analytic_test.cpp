@@ -429,3 +429,36 @@ TEST(TransferGlazing, BadGlazingIsRejected) {
   EXPECT_FALSE(panes_only.empty());
   EXPECT_EQ(dl::refine_geometry(g, 0.1).triangles.size(), g.triangles.size());
 }
+
+TEST(TransferGlazing, TranslucentPanePassesItsDiffuseTransmittanceOfTheSkyAndTheSun) {
+  // A 2 km translucent horizontal pane (ρ 0.1, τ_d 0.5) 1 m above an upward point, uniform sky L, no ground:
+  // the pane's top side receives π L, its underside sends τ_d L (nothing lights it from below), so the point
+  // receives E = π τ_d L (the sliver beyond 89.94° sends < 1e-6). A zenith sun of E_vn: E = τ_d E_vn by the
+  // sun's bounce. The pane is two triangles: its uniform light is exact at its vertices.
+  dl::SceneGeometry g;
+  add_quad(g, {-1000, -1000, 1}, {-1000, 1000, 1}, {1000, 1000, 1}, {1000, -1000, 1}, 0.1);
+  g.triangle_diffuse_transmittance.assign(g.triangles.size(), 0.5);
+  const dl::RayScene scene(g);
+  const std::vector<dl::SamplePoint> pts{{{0, 0, 0}, {0, 0, 1}}};
+  const double L = 1000.0, expected = kPi * 0.5 * L;
+  dl::TransferSettings s;
+  s.rays = 1024;
+  s.bounces = 2;
+  const auto r = dl::compute_transfer(scene, pts, s);
+  EXPECT_NEAR(dl::illuminance_lx(r.sensors, 0, uniform_sky_coefficients(L, 3), 0.0), expected, 2e-3 * expected);
+  EXPECT_NEAR(dl::illuminance_lx(r.sensors_direct, 0, uniform_sky_coefficients(L, 3), 0.0), 0.0, 1e-9);  // it blocks
+  dl::ReferenceSky sky;
+  sky.sky_luminance_cd_m2 = [L](const Vec3&) { return L; };
+  dl::ReferenceSettings rs;
+  rs.paths = 100000;
+  rs.bounces = 2;
+  const auto ref = dl::reference_illuminance(scene, pts, sky, rs);
+  EXPECT_NEAR(ref.parts[0].total_lx(), expected, 4.0 * ref.standard_error_lx[0] + 1e-3 * expected);
+  const dl::SunBounceGather gather(scene, pts, 1024, 7, 0, 2, 64);
+  std::vector<double> ir(1);
+  gather.evaluate({0, 0, 1}, 100000.0, 0.00465, {}, ir);
+  EXPECT_NEAR(ir[0], 0.5 * 100000.0, 1e-3 * 0.5 * 100000.0);
+  dl::SceneGeometry bad = g;
+  bad.triangle_diffuse_transmittance[0] = 0.95;  // ρ + τ_d > 1
+  EXPECT_THROW(dl::RayScene scene_bad(bad), dl::InvalidArgument);
+}

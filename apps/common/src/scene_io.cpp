@@ -54,8 +54,13 @@ SurfaceSides parse_surface_sides(std::string_view text) {
 }
 
 dl::SceneGeometry Mesh::geometry() const {
-  dl::SceneGeometry g{positions, normals, triangles, triangle_reflectances(), {}, {}, {}};
+  dl::SceneGeometry g{positions, normals, triangles, triangle_reflectances(), {}, {}, {}, {}};
   if (sides == SurfaceSides::One) g.triangle_one_sided.assign(triangles.size(), 1);
+  for (std::size_t t = 0; t < triangles.size(); ++t)
+    if (const Material* m = material_of(t); m && m->kind == MaterialKind::Translucent && m->transmittance > 0.0) {
+      if (g.triangle_diffuse_transmittance.empty()) g.triangle_diffuse_transmittance.assign(triangles.size(), 0.0);
+      g.triangle_diffuse_transmittance[t] = m->transmittance;
+    }
   if (sides == SurfaceSides::File) {
     g.triangle_one_sided.assign(triangles.size(), 0);
     for (std::size_t t = 0; t < triangles.size(); ++t)
@@ -316,10 +321,6 @@ Mesh load_scene_from_memory(std::string_view bytes, SceneFormat format, const st
   for (std::size_t i = 0; i < mesh.materials.size(); ++i) {
     Material& m = mesh.materials[i];
     if (use[i] == 0) continue;
-    if (m.kind == MaterialKind::Translucent)
-      rep.warnings.push_back("material '" + m.name + "' is translucent (τ " + dl::format_value(m.transmittance) +
-                             "): diffuse transmission is not simulated yet, it is opaque with ρ " +
-                             dl::format_value(m.reflectance));
     if (m.kind != MaterialKind::Glass) continue;
     // A Fresnel pane reflects at its two surfaces even without absorption: τ_n ≤ (1 − r)/(1 + r).
     const double hi = options.glass_model == dl::GlazingModel::Fresnel ? dl::fresnel_max_transmittance(m.ior) : 1.0;

@@ -135,6 +135,7 @@ std::uint64_t transfer_key(const Mesh& mesh, const std::vector<Sensor>& sensors,
   const dl::SceneGeometry g = mesh.geometry();
   h.add_string("sides " + std::to_string(static_cast<int>(mesh.sides)));
   h.add_values(std::span<const std::uint8_t>(g.triangle_one_sided));
+  h.add_values(std::span<const double>(g.triangle_diffuse_transmittance));
   if (!g.glazings.empty()) {
     h.add_string("glazing");
     for (const dl::Glazing& gl : g.glazings) {

@@ -49,6 +49,17 @@ RayScene::RayScene(const SceneGeometry& geometry) : m_impl(std::make_unique<Impl
     require_in_range("triangle reflectance", rho, 0.0, 1.0);
     if (rho > 0.0 && !g.is_glazing(t)) s.any_reflectance = true;
   }
+  if (!g.triangle_diffuse_transmittance.empty() && g.triangle_diffuse_transmittance.size() != g.triangles.size())
+    throw InvalidArgument("scene geometry: " + std::to_string(g.triangle_diffuse_transmittance.size()) +
+                          " diffuse transmittances for " + std::to_string(g.triangles.size()) + " triangles (none or one per triangle)");
+  for (std::size_t t = 0; t < g.triangle_diffuse_transmittance.size(); ++t) {
+    const double tau = g.triangle_diffuse_transmittance[t];
+    require_in_range("triangle diffuse transmittance", tau, 0.0, 1.0);
+    if (tau > 0.0 && g.triangle_reflectance[t] + tau > 1.0 + 1e-12)
+      throw InvalidArgument("scene geometry: triangle " + std::to_string(t) + " reflects " + format_value(g.triangle_reflectance[t]) +
+                            " and transmits " + format_value(tau) + ": more than it receives");
+    if (tau > 0.0 && !g.is_glazing(t)) s.any_reflectance = true;  // (it sends light on: the bounce carries it)
+  }
   for (const auto& t : g.triangles)
     for (auto v : t)
       if (v >= g.positions.size())
@@ -240,6 +251,9 @@ SceneGeometry refine_by(const SceneGeometry& g, const EdgeOf& edge_of) {
     if (!g.triangle_glazing.empty()) out.triangle_glazing.insert(out.triangle_glazing.end(), out.triangles.size() - before, g.triangle_glazing[t]);
     if (!g.triangle_one_sided.empty())
       out.triangle_one_sided.insert(out.triangle_one_sided.end(), out.triangles.size() - before, g.triangle_one_sided[t]);
+    if (!g.triangle_diffuse_transmittance.empty())
+      out.triangle_diffuse_transmittance.insert(out.triangle_diffuse_transmittance.end(), out.triangles.size() - before,
+                                                g.triangle_diffuse_transmittance[t]);
   }
   return out;
 }

@@ -111,9 +111,16 @@ ReferenceResult reference_illuminance(const RayScene& scene, std::span<const Sam
             const std::size_t tri = impl.triangle_of(rh.hit.primID);
             const double rho = g.triangle_reflectance[tri];
             const bool front = glm::dot(d, impl.face_normal[tri]) < 0.0;
-            if (depth >= s.bounces || rho <= 0.0 || (!front && !g.is_two_sided(tri))) break;  // black / depth
-            const Vec3 fn = front ? impl.face_normal[tri] : -impl.face_normal[tri];  // the side it arrived at
-            throughput *= rho;
+            const double tau_d = g.diffuse_transmittance(tri);
+            if (depth >= s.bounces || (rho <= 0.0 && tau_d <= 0.0) || (!front && !g.is_two_sided(tri))) break;
+            Vec3 fn = front ? impl.face_normal[tri] : -impl.face_normal[tri];  // the side it arrived at
+            if (tau_d > 0.0) {
+              // Translucent: on with ρ/(ρ + τ_d) from this side, τ_d/(ρ + τ_d) from the other (unbiased).
+              if (rng.next() * (rho + tau_d) < tau_d) fn = -fn;
+              throughput *= rho + tau_d;
+            } else {
+              throughput *= rho;
+            }
             const auto& t = g.triangles[tri];
             const double u = rh.hit.u, v = rh.hit.v;
             const Vec3 x = (1.0 - u - v) * g.positions[t[0]] + u * g.positions[t[1]] + v * g.positions[t[2]];

@@ -156,7 +156,8 @@ void gather_hits(const RayScene::Impl& impl, const Vec3& o, const Vec3& n, int r
     const double rho = impl.geometry.triangle_reflectance[tri];
     const Vec3 d{rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z};
     const bool front = glm::dot(d, impl.face_normal[tri]) < 0.0;
-    if (rho <= 0.0 || (!front && !impl.geometry.is_two_sided(tri))) continue;  // black / one-sided back face
+    const double tau_d = impl.geometry.diffuse_transmittance(tri);
+    if ((rho <= 0.0 && tau_d <= 0.0) || (!front && !impl.geometry.is_two_sided(tri))) continue;  // black / one-sided
     const double tau = impl.glass ? impl.pane_transmittance(rh.ray) : 1.0;
     if (tau > 0.0) on_hit(front ? tri : tri | kBackFace, rh.hit.u, rh.hit.v, static_cast<float>(tau));
   }
@@ -303,7 +304,11 @@ SunBounceGather::SunBounceGather(const RayScene& scene, std::span<const SamplePo
   auto mark_hit = [&](std::uint32_t hit_tri) {
     if (marks.empty()) return;
     const std::uint32_t tri = hit_tri & ~kBackFace;
-    for (std::uint32_t x : g.triangles[tri]) marks[hit_side(impl, tri, (hit_tri & kBackFace) == 0, x)].store(1, std::memory_order_relaxed);
+    for (std::uint32_t x : g.triangles[tri]) {
+      marks[hit_side(impl, tri, (hit_tri & kBackFace) == 0, x)].store(1, std::memory_order_relaxed);
+      if (g.diffuse_transmittance(tri) > 0.0)  // a translucent surface also passes on its other side's light
+        marks[hit_side(impl, tri, (hit_tri & kBackFace) != 0, x)].store(1, std::memory_order_relaxed);
+    }
   };
   std::vector<std::vector<SurfaceHit>> per_side;
   std::vector<std::vector<float>> per_side_tau;
@@ -385,10 +390,20 @@ void SunBounceGather::evaluate(const Vec3& s, double E_vn_lx, double radius_rad,
   const double inv_n = 1.0 / m_rays, inv_nv = 1.0 / m_vertex_rays;
   const auto& g = impl.geometry;
   const double eps = m_scene->ray_epsilon_m();
-  // ρ of a stored vertex hit k, times τ of the panes on the way to it.
+  // ρ of a stored vertex hit k, times τ of the panes on the way to it; τ_d likewise (translucent hits,
+  // which pass on the light of their other side: the hit with its face flipped).
   auto vertex_weight = [&](std::size_t k) {
     const double rho = g.triangle_reflectance[m_vertex_hits[k].triangle & ~kBackFace];
     return m_vertex_hit_tau.empty() ? rho : rho * static_cast<double>(m_vertex_hit_tau[k]);
+  };
+  auto vertex_trans_weight = [&](std::size_t k) {
+    const double t = g.diffuse_transmittance(m_vertex_hits[k].triangle & ~kBackFace);
+    return m_vertex_hit_tau.empty() ? t : t * static_cast<double>(m_vertex_hit_tau[k]);
+  };
+  const bool translucent = !g.triangle_diffuse_transmittance.empty();
+  auto flipped = [](std::span<const SurfaceHit> hits, std::vector<SurfaceHit>& flip) {
+    flip.assign(hits.begin(), hits.end());
+    for (SurfaceHit& h : flip) h.triangle ^= kBackFace;
   };
   tbb::task_arena arena(resolve_threads(settings.threads));
   // Which triangles can be sunlit this frame: those within two rings of a mesh vertex that sees the sun
@@ -426,6 +441,8 @@ void SunBounceGather::evaluate(const Vec3& s, double E_vn_lx, double radius_rad,
     }
   }
   auto may_be_lit = [&](std::uint32_t tri) { return maybe_lit.empty() || maybe_lit[tri] != 0; };
+  // The other side of translucent hits only (no shadow rays for the others).
+  auto may_be_lit_through = [&](std::uint32_t tri) { return g.diffuse_transmittance(tri) > 0.0 && may_be_lit(tri); };
 
   arena.execute([&] {
     if (m_bounces >= 2) {
@@ -444,19 +461,29 @@ void SunBounceGather::evaluate(const Vec3& s, double E_vn_lx, double radius_rad,
         });
       }
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 64), [&](const tbb::blocked_range<std::size_t>& r) {
-        LitHits lit_hits;
+        LitHits lit_hits, lit_through;
+        std::vector<SurfaceHit> other;
         std::uint64_t traced = 0;
         for (std::size_t v = r.begin(); v != r.end(); ++v) {
           double sum = 0.0;
           const std::span<const SurfaceHit> hits(m_vertex_hits.data() + m_vertex_offsets[v],
                                                  m_vertex_offsets[v + 1] - m_vertex_offsets[v]);
           const std::size_t first = m_vertex_offsets[v];
+          if (translucent) flipped(hits, other);
           if (!settings.exact_vertex_hits) {
-            for (std::size_t k = 0; k < hits.size(); ++k)
+            for (std::size_t k = 0; k < hits.size(); ++k) {
               sum += vertex_weight(first + k) * interpolate(impl, e_direct, m_slot, hits[k].triangle, hits[k].u, hits[k].v);
+              if (translucent)
+                sum += vertex_trans_weight(first + k) * interpolate(impl, e_direct, m_slot, other[k].triangle, other[k].u, other[k].v);
+            }
           } else {
             direct_at_hits(impl, hits, s, E_vn_lx, eps, b1, b2, cos_r, settings.disc_samples, may_be_lit, lit_hits, traced);
             for (std::size_t k = 0; k < hits.size(); ++k) sum += vertex_weight(first + k) * lit_hits.direct[k];
+            if (translucent) {
+              direct_at_hits(impl, std::span<const SurfaceHit>(other), s, E_vn_lx, eps, b1, b2, cos_r, settings.disc_samples,
+                             may_be_lit_through, lit_through, traced);
+              for (std::size_t k = 0; k < hits.size(); ++k) sum += vertex_trans_weight(first + k) * lit_through.direct[k];
+            }
           }
           e_prev[v] = sum * inv_nv;
           e_ind[v] = e_prev[v];
@@ -469,6 +496,8 @@ void SunBounceGather::evaluate(const Vec3& s, double E_vn_lx, double radius_rad,
             for (std::size_t k = m_vertex_offsets[v]; k < m_vertex_offsets[v + 1]; ++k) {
               const SurfaceHit& h = m_vertex_hits[k];
               sum += vertex_weight(k) * interpolate(impl, e_prev, m_slot, h.triangle, h.u, h.v);
+              if (translucent)
+                sum += vertex_trans_weight(k) * interpolate(impl, e_prev, m_slot, h.triangle ^ kBackFace, h.u, h.v);
             }
             e_next[v] = sum * inv_nv;
           }
@@ -478,7 +507,8 @@ void SunBounceGather::evaluate(const Vec3& s, double E_vn_lx, double radius_rad,
       }
     }
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points(), 16), [&](const tbb::blocked_range<std::size_t>& r) {
-      LitHits lit_hits;
+      LitHits lit_hits, lit_through;
+      std::vector<SurfaceHit> other;
       std::uint64_t traced = 0;
       std::vector<SurfaceHit> retraced;
       std::vector<float> retraced_tau;
@@ -502,11 +532,23 @@ void SunBounceGather::evaluate(const Vec3& s, double E_vn_lx, double radius_rad,
           if (impl.glass) tau = retraced_tau.data();
         }
         direct_at_hits(impl, hits, s, E_vn_lx, eps, b1, b2, cos_r, settings.disc_samples, may_be_lit, lit_hits, traced);
+        if (translucent) {
+          flipped(hits, other);
+          direct_at_hits(impl, std::span<const SurfaceHit>(other), s, E_vn_lx, eps, b1, b2, cos_r, settings.disc_samples,
+                         may_be_lit_through, lit_through, traced);
+        }
         double sum = 0.0;
         for (std::size_t k = 0; k < hits.size(); ++k) {
           const SurfaceHit& h = hits[k];
+          const std::uint32_t tri = h.triangle & ~kBackFace;
+          const double panes = tau ? static_cast<double>(tau[k]) : 1.0;
           const double e = (m_bounces >= 2 ? interpolate(impl, e_ind, m_slot, h.triangle, h.u, h.v) : 0.0) + lit_hits.direct[k];
-          sum += g.triangle_reflectance[h.triangle & ~kBackFace] * (tau ? static_cast<double>(tau[k]) : 1.0) * e;
+          sum += g.triangle_reflectance[tri] * panes * e;
+          if (translucent && g.diffuse_transmittance(tri) > 0.0) {
+            const double e_other =
+                (m_bounces >= 2 ? interpolate(impl, e_ind, m_slot, h.triangle ^ kBackFace, h.u, h.v) : 0.0) + lit_through.direct[k];
+            sum += g.diffuse_transmittance(tri) * panes * e_other;
+          }
         }
         out[p] = sum * inv_n;
       }

@@ -750,10 +750,11 @@ class Tracer {
       if (h.geomID == RTC_INVALID_GEOMETRY_ID) continue;
       const std::size_t k = sc.ray_dir[j];
       const std::size_t tri = m_impl.triangle_of(h.primID);
-      const double rho = g.triangle_reflectance[tri] * (m_impl.glass ? sc.tau[k] : 1.0);  // × τ of panes on the way
+      const double panes = m_impl.glass ? sc.tau[k] : 1.0;  // × τ of the panes on the way
+      const double rho = g.triangle_reflectance[tri] * panes, tau_d = g.diffuse_transmittance(tri) * panes;
       const Vec3& fn = m_impl.face_normal[tri];
       const bool front = glm::dot(t.dirs[k], fn) < 0.0;
-      if (rho <= 0.0 || (!front && !g.is_two_sided(tri))) continue;  // black / one-sided back face
+      if ((rho <= 0.0 && tau_d <= 0.0) || (!front && !g.is_two_sided(tri))) continue;  // black / one-sided back
       const double u = static_cast<double>(h.u), v = static_cast<double>(h.v), w = 1.0 - u - v;
       const auto& vi = g.triangles[tri];
       // The side of vertex x the ray meets: its front when its normal is on the face side the ray arrives at.
@@ -761,9 +762,17 @@ class Tracer {
         return (glm::dot(fn, g.normals[x]) >= 0.0) == front ? x : static_cast<std::uint32_t>(x + V);
       };
       // A zero barycentric weight adds nothing; a vertex whose weights sum to exactly 0 is simply dropped.
-      if (w > 0.0) add(side(vi[0]), rho * w * invN);
-      if (u > 0.0) add(side(vi[1]), rho * u * invN);
-      if (v > 0.0) add(side(vi[2]), rho * v * invN);
+      if (rho > 0.0) {
+        if (w > 0.0) add(side(vi[0]), rho * w * invN);
+        if (u > 0.0) add(side(vi[1]), rho * u * invN);
+        if (v > 0.0) add(side(vi[2]), rho * v * invN);
+      }
+      if (tau_d > 0.0) {  // a translucent surface passes on τ_d of what its other side receives
+        auto other = [&](std::uint32_t x) { const std::uint32_t sd = side(x); return sd < V ? sd + static_cast<std::uint32_t>(V) : sd - static_cast<std::uint32_t>(V); };
+        if (w > 0.0) add(other(vi[0]), tau_d * w * invN);
+        if (u > 0.0) add(other(vi[1]), tau_d * u * invN);
+        if (v > 0.0) add(other(vi[2]), tau_d * v * invN);
+      }
     }
     sc.gather_list.clear();
     for (std::uint32_t v : sc.merge_order) {

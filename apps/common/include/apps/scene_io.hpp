@@ -89,8 +89,8 @@ struct Mesh {
   Bounds bounds() const;
   /// The ray-tracing view of this mesh for daylight::transfer: positions, normals, triangles, per-triangle
   /// ρ, and one pane (dl::Glazing: glass_model, τ_n = transmittance, n = ior) per glass material used.
-  /// Translucent materials are opaque here (diffuse transmission is not simulated; load_scene warns).
-  /// Sidedness (triangle_one_sided) as `sides` says.
+  /// Translucent materials: triangle_diffuse_transmittance (they block rays and pass τ of one side's light on
+  /// to the other, diffusely). Sidedness (triangle_one_sided) as `sides` says.
   dl::SceneGeometry geometry() const;
 };
 

@@ -70,9 +70,18 @@ struct SceneGeometry {
   /// Sidedness: empty = every opaque triangle reflects on both faces (Radiance's convention, the default);
   /// else one flag per triangle, 1 = one-sided (its back face, against the winding, is black).
   std::vector<std::uint8_t> triangle_one_sided;
+  /// Translucent (diffusing) surfaces: empty, or one diffuse transmittance τ_d ∈ [0, 1] per triangle (ρ + τ_d
+  /// ≤ 1). Such a triangle blocks rays like an opaque one; the light it sends to either side is Lambertian,
+  /// L = (ρ E_this side + τ_d E_other side)/π: it has both sides whatever its sidedness flag says.
+  std::vector<double> triangle_diffuse_transmittance;
 
   bool is_glazing(std::size_t t) const { return !triangle_glazing.empty() && triangle_glazing[t] >= 0; }
-  bool is_two_sided(std::size_t t) const { return triangle_one_sided.empty() || triangle_one_sided[t] == 0; }
+  double diffuse_transmittance(std::size_t t) const {
+    return triangle_diffuse_transmittance.empty() ? 0.0 : triangle_diffuse_transmittance[t];
+  }
+  bool is_two_sided(std::size_t t) const {
+    return triangle_one_sided.empty() || triangle_one_sided[t] == 0 || diffuse_transmittance(t) > 0.0;
+  }
 };
 
 /// Subdivides every triangle whose longest edge exceeds max_edge_m into m² similar triangles
