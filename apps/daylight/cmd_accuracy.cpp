@@ -364,12 +364,13 @@ void cie171_section(std::ostream& md, const Options& o) {
   for (const auto& s : settings) results.push_back(c171::run_suite(s.settings, reference));
   md << "## 4. CIE 171:2006 daylight test cases\n\nTests 5.9 (roof opening 1 × 1 and 4 × 4 m), 5.11 (facade "
         "opening 2 × 1 and 4 × 3 m), 5.13 (2 × 1 m window under a 0.5 / 1 / 2 m overhang) and 5.14 (facing a "
-        "6 m distant wall), 16 skies (CIE general skies 1–15 and the traditional overcast sky), points A–N and "
+        "6 m distant wall), and the glazed 5.10 (the roof openings with a Tregenza–Sharples pane) and 5.12 (the "
+        "facade openings glazed), 16 skies (CIE general skies 1–15 and the traditional overcast sky), points A–N and "
         "G′–N′: SC + ERC in % of D_v against an independent Gauss–Kronrod quadrature over the opening "
         "(apps/cie171.hpp, relative tolerance " << fmt(tolerance, "%.0e") << ", " << reference.size()
      << " values in " << fmt(t_ref, "%.1f") << " s CPU; cross-checked with closed forms and published values in "
         "tests/validation/cie171_test.cpp). Relative error against max(reference, "
-     << fmt(c171::kRelativeFloor_pct, "%.1f") << " % SC). CPU: the eight transfers, and every sky projected "
+     << fmt(c171::kRelativeFloor_pct, "%.1f") << " % SC). CPU: the twelve transfers, and every sky projected "
         "and evaluated.\n\n| setting | mean [%] | worst [%] | worst at | transfer CPU [s] | skies CPU [ms] |\n"
         "|---|---|---|---|---|---|\n";
   for (std::size_t k = 0; k < settings.size(); ++k) {
