@@ -96,17 +96,23 @@ double internal_transmittance_of(const Glazing& g) {
 
 }  // namespace
 
-double Glazing::transmittance(double c) const {
+GlazingTransmittance::GlazingTransmittance(const Glazing& glazing) : m_glazing(glazing) {
+  if (glazing.model == GlazingModel::Fresnel) m_internal = internal_transmittance_of(glazing);
+  if (glazing.model == GlazingModel::TregenzaSharples) m_scale = glazing.normal_transmittance / tregenza_sharples(1.0);
+}
+
+double GlazingTransmittance::operator()(double c) const {
   c = std::clamp(std::isnan(c) ? 0.0 : c, 0.0, 1.0);
-  switch (model) {
-    case GlazingModel::Neutral: return normal_transmittance;
-    case GlazingModel::TregenzaSharples:
-      return std::clamp(normal_transmittance * std::max(tregenza_sharples(c), 0.0) / tregenza_sharples(1.0), 0.0, 1.0);
+  switch (m_glazing.model) {
+    case GlazingModel::Neutral: return m_glazing.normal_transmittance;
+    case GlazingModel::TregenzaSharples: return std::clamp(m_scale * std::max(tregenza_sharples(c), 0.0), 0.0, 1.0);
     case GlazingModel::Fresnel: break;
   }
   if (c <= 0.0) return 0.0;
-  return fresnel_plate(c, refractive_index, internal_transmittance_of(*this)).transmittance;
+  return fresnel_plate(c, m_glazing.refractive_index, m_internal).transmittance;
 }
+
+double Glazing::transmittance(double c) const { return GlazingTransmittance(*this)(c); }
 
 double Glazing::reflectance(double c) const {
   c = std::clamp(std::isnan(c) ? 0.0 : c, 0.0, 1.0);

@@ -47,6 +47,20 @@ struct Glazing {
   double diffuse_transmittance() const;
 };
 
+/// A Glazing's τ(c) with its constants (the Fresnel pane's internal transmittance, the polynomial's P(1))
+/// computed once: what the ray tracer evaluates at every pane crossing. Same values as
+/// Glazing::transmittance, which uses it.
+class GlazingTransmittance {
+ public:
+  explicit GlazingTransmittance(const Glazing& glazing);
+  double operator()(double abs_cos_incidence) const;
+
+ private:
+  Glazing m_glazing;
+  double m_internal = 1.0;  // Fresnel: a of fresnel_internal_transmittance (τ_n limited to the lossless pane)
+  double m_scale = 1.0;     // Tregenza–Sharples: τ_n / P(1)
+};
+
 /// The largest normal-incidence transmittance of a non-absorbing Fresnel pane of index n: (1 − r)/(1 + r),
 /// r = ((n − 1)/(n + 1))² (0.918 for n = 1.52).
 double fresnel_max_transmittance(double refractive_index);

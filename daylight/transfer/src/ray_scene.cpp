@@ -40,7 +40,10 @@ RayScene::RayScene(const SceneGeometry& geometry) : m_impl(std::make_unique<Impl
       throw InvalidArgument("scene geometry: triangle " + std::to_string(t) + " has glazing index " + std::to_string(k) +
                             " out of range [−1, " + std::to_string(g.glazings.size()) + ")");
   }
-  for (const Glazing& gl : g.glazings) gl.validate();
+  for (const Glazing& gl : g.glazings) {
+    gl.validate();
+    s.pane_tau.emplace_back(gl);
+  }
   if (!g.triangle_one_sided.empty() && g.triangle_one_sided.size() != g.triangles.size())
     throw InvalidArgument("scene geometry: " + std::to_string(g.triangle_one_sided.size()) + " sidedness flags for " +
                           std::to_string(g.triangles.size()) + " triangles (none or one per triangle)");
@@ -154,7 +157,7 @@ double RayScene::Impl::pane_transmittance(const RTCRay& ray, int* panes_out) con
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) break;
     const std::uint32_t tri = glass_triangle[rh.hit.primID];
     const double c = std::abs(glm::dot(d, face_normal[tri])) / len;
-    tau *= g.glazings[static_cast<std::size_t>(g.triangle_glazing[tri])].transmittance(c);
+    tau *= pane_tau[static_cast<std::size_t>(g.triangle_glazing[tri])](c);
     if (panes_out) ++*panes_out;
     t0 = rh.ray.tfar + step;
     if (!(t0 < ray.tfar)) break;

@@ -20,6 +20,7 @@ struct RayScene::Impl {
   RTCScene glass = nullptr;  // the panes (SceneGeometry::glazings), nullptr when there are none
   std::vector<std::uint32_t> opaque_triangle;  // primID in `scene` → triangle (empty: the identity)
   std::vector<std::uint32_t> glass_triangle;   // primID in `glass` → triangle
+  std::vector<GlazingTransmittance> pane_tau;  // τ(c) of each SceneGeometry::glazings entry, constants computed once
   Vec3 lo{0.0}, hi{0.0};
   double epsilon_m = 1e-5;
   bool any_reflectance = false;
