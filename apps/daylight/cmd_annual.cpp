@@ -51,6 +51,7 @@ struct Options {
   dl::AnnualSettings annual;
   std::string sun_bounce = "patches";
   std::optional<double> blinds_transmittance;
+  std::vector<std::string> aperture_groups;  // each: glass material names, comma-separated
   std::string out;
   bool quiet = false;
 };
@@ -63,6 +64,44 @@ std::string fmt(double v, int decimals) {
 }
 
 std::string lx_name(double v) { return fmt(v, v == std::floor(v) ? 0 : 1); }
+
+// --aperture-group lists (glass material names, comma-separated) → groups of the mesh's glazings (a
+// glazing per glass material, in material order: apps::Mesh::geometry()).
+std::vector<dl::ApertureGroup> aperture_groups(const std::vector<std::string>& lists, const apps::Mesh& mesh,
+                                               const std::string& scene, double closed_transmittance) {
+  std::vector<std::string> glass;  // glazing index → material name
+  for (const auto& m : mesh.materials)
+    if (m.kind == apps::MaterialKind::Glass) glass.push_back(m.name);
+  std::string known;
+  for (const auto& g : glass) {
+    if (!known.empty()) known += ", ";
+    known += g;
+  }
+  std::vector<dl::ApertureGroup> groups;
+  for (const std::string& list : lists) {
+    dl::ApertureGroup g;
+    g.closed_transmittance = closed_transmittance;
+    std::size_t start = 0;
+    while (start <= list.size()) {
+      const std::size_t comma = std::min(list.find(',', start), list.size());
+      const std::string name = list.substr(start, comma - start);
+      start = comma + 1;
+      const auto it = std::find(glass.begin(), glass.end(), name);
+      if (name.empty() || it == glass.end())
+        throw dl::InvalidArgument("--aperture-group '" + list + "': " + scene + " has no glass material named '" + name +
+                                  "' (glass materials: " + (known.empty() ? "none" : known) + ")");
+      for (const auto& other : groups)
+        if (std::find(other.glazings.begin(), other.glazings.end(), it - glass.begin()) != other.glazings.end())
+          throw dl::InvalidArgument("--aperture-group '" + list + "': glass material '" + name +
+                                    "' is already in aperture group '" + other.name + "'");
+      g.glazings.push_back(static_cast<std::int32_t>(it - glass.begin()));
+      if (!g.name.empty()) g.name += '+';
+      g.name += name;
+    }
+    groups.push_back(std::move(g));
+  }
+  return groups;
+}
 
 void apply_example_defaults(Options& o) {
   const fs::path dir = DAYLIGHT_EXAMPLE_DIR;
@@ -85,6 +124,8 @@ int run(Options o) {
   const dl::StudySettings settings = o.simulation.resolve();
   o.annual.sun_bounce = dl::parse_sun_bounce_method(o.sun_bounce);
   o.annual.blinds_transmittance = o.blinds_transmittance;
+  if (!o.aperture_groups.empty() && !o.blinds_transmittance)
+    throw dl::InvalidArgument("--aperture-group needs --blinds-transmittance (the closed blinds' transmittance, [0, 1])");
   o.annual.validate();
   const apps::WeatherData weather = apps::read_weather(o.weather);
   if (weather.records.empty()) throw dl::InvalidArgument(o.weather + ": no weather records");
@@ -124,6 +165,9 @@ int run(Options o) {
   in.ground_reflectance = o.ground_reflectance;
   in.settings = settings;
   in.annual = o.annual;
+  if (!o.aperture_groups.empty())
+    in.annual.aperture_groups = aperture_groups(o.aperture_groups, mesh, o.frame.scene, *o.blinds_transmittance);
+  in.annual.keep_blinds_matrix = in.annual.blinds();
   in.hours.resize(weather.records.size());
   for (std::size_t k = 0; k < weather.records.size(); ++k) {
     const auto& rec = weather.records[k];
@@ -195,15 +239,31 @@ int run(Options o) {
                       {"blinds", "none (the scene as given)"}};
   metrics["sda_" + lx_name(o.annual.da_threshold_lx) + "_" + fmt(o.annual.sda_min_da_pct, 0)] = sda;
   if (am.sda_blinds_pct) {
-    metrics["sda_lm83_blinds"] = {
+    const auto& groups = in.annual.aperture_groups;
+    ordered_json blinds = {
         {"value_pct", *am.sda_blinds_pct},
         {"blinds_transmittance", *o.annual.blinds_transmittance},
         {"occupied_hours_closed", am.blinds_closed_hours},
         {"occupied_hours_not_complying", am.blinds_noncompliant_hours},
-        {"rule", "blinds close in an hour when more than 2 % of the points get >= 1000 lx of direct sun (IES LM-83)"},
-        {"model", "one aperture group (all openings); closed blinds scale all light entering the openings by the "
-                  "transmittance (a neutral filter). Per-group operation and diffusing blinds need glazing in the "
-                  "transfer (not yet)"}};
+        {"rule", "in each occupied hour, aperture groups close, the one whose own direct sun puts the most points at "
+                 ">= 1000 lx first, while more than 2 % of the points get >= 1000 lx of direct sun (IES LM-83)"}};
+    if (groups.empty()) {
+      blinds["model"] = "one aperture group (all openings): closed blinds scale all light by the transmittance "
+                        "(a neutral filter); give --aperture-group to operate windows by their glass materials";
+    } else {
+      blinds["model"] = "closed blinds pass the transmittance of the light entering through their group's panes (a "
+                        "neutral filter): E_blinds = E - sum over closed groups of (1 - tau)(E - E_black), E_black "
+                        "from a transfer with the group's panes black, computed only for groups that close";
+      ordered_json list = ordered_json::array();
+      for (std::size_t g = 0; g < groups.size(); ++g)
+        list.push_back({{"name", groups[g].name},
+                        {"glass_materials", groups[g].glazings.size()},
+                        {"closed_transmittance", groups[g].closed_transmittance},
+                        {"occupied_hours_closed", am.group_closed_hours[g]},
+                        {"closed_state_simulated", am.group_simulated[g] != 0}});
+      blinds["aperture_groups"] = list;
+    }
+    metrics["sda_lm83_blinds"] = blinds;
   }
   metrics["ase_" + lx_name(o.annual.ase_threshold_lx) + "_" + fmt(o.annual.ase_hours, 0)] = {
       {"value_pct", am.ase_pct},
@@ -259,7 +319,8 @@ int run(Options o) {
                         {"sky_cpu_s", t.sky_cpu_s}, {"sky_projection_cpu_s", t.projection_cpu_s},
                         {"sky_projection_share_pct", share}, {"sun_cpu_s", t.sun_cpu_s},
                         {"sun_bounce_cpu_s", t.sun_bounce_cpu_s}, {"products_cpu_s", t.product_cpu_s},
-                        {"metrics_cpu_s", t.metrics_cpu_s}, {"hourly_wall_s", t.hourly_wall_s},
+                        {"metrics_cpu_s", t.metrics_cpu_s}, {"blinds_cpu_s", t.blinds_cpu_s},
+                        {"hourly_wall_s", t.hourly_wall_s},
                         {"annual_wall_s", t.total_wall_s}, {"annual_cpu_s", t.total_cpu_s},
                         {"peak_memory_mb", apps::peak_memory_mb()},
                         {"sun_rays", r.sun_rays}};
@@ -281,11 +342,26 @@ int run(Options o) {
   mh["program"] = std::string("daylight annual ") + dl::version();
   mh["command_line"] = apps::command_line();
   apps::write_hourly_matrix(out / "illuminance.bin", r.illuminance_lx, H, n, mh);
+  if (!r.illuminance_blinds_lx.empty()) {
+    ordered_json bh = mh;
+    bh["quantity"] = "illuminance at the sensors with the LM-83 blinds as operated (hours.csv blinds_closed_groups)";
+    apps::write_hourly_matrix(out / "illuminance_blinds.bin", r.illuminance_blinds_lx, H, n, bh);
+  }
+  // Closed groups of an hour: names joined by ';' (the single group without --aperture-group: "openings").
+  auto closed_names = [&](std::uint64_t mask) {
+    std::string names;
+    for (std::size_t g = 0; g < 64 && mask != 0; ++g, mask >>= 1) {
+      if (!(mask & 1u)) continue;
+      if (!names.empty()) names += ';';
+      names += in.annual.aperture_groups.empty() ? std::string("openings") : in.annual.aperture_groups[g].name;
+    }
+    return names;
+  };
   apps::write_file_atomically(out / "hours.csv", [&](std::ostream& f) {
     f << "# daylight annual " << dl::version() << ": " << apps::command_line() << "\n";
     apps::write_csv_row(f, {"row", "time", "occupied", "en17037_daylight_hour", "sun_altitude_deg", "sun_azimuth_deg",
                             "dni_w_m2", "dhi_w_m2", "diffuse_horizontal_lx", "sun_normal_lx", "clearness_bin",
-                            "median_lx", "blinds_closed"});
+                            "median_lx", "blinds_closed", "blinds_closed_groups"});
     for (std::size_t h = 0; h < H; ++h) {
       const auto& hi = r.hour_info[h];
       const auto& rec = weather.records[h];
@@ -295,7 +371,7 @@ int run(Options o) {
               hi.daylit ? fmt(dl::rad_to_deg(hi.sun_altitude_rad), 3) : "", hi.daylit ? fmt(dl::rad_to_deg(hi.sun_azimuth_rad), 3) : "",
               fmt(rec.direct_normal_irradiance_W_m2, 1), fmt(rec.diffuse_horizontal_irradiance_W_m2, 1),
               fmt(hi.diffuse_horizontal_lx, 1), fmt(hi.sun_normal_lx, 1), std::to_string(hi.clearness_bin),
-              fmt(static_cast<double>(hi.median_lx), 1), hi.blinds_closed ? "1" : "0"});
+              fmt(static_cast<double>(hi.median_lx), 1), hi.blinds_closed ? "1" : "0", closed_names(hi.blinds_closed_groups)});
     }
   });
   apps::write_file_atomically(out / "sensors.csv", [&](std::ostream& f) {
@@ -396,7 +472,7 @@ int run(Options o) {
             << fmt(t.sun_cpu_s + t.sun_bounce_cpu_s, 2) << " s, products " << fmt(t.product_cpu_s, 2) << " s), "
             << fmt(total_wall, 2) << " s wall\n";
   std::cout << "  outputs: " << (out / "summary.json").string() << ", sensors.csv, hours.csv, illuminance.bin, "
-            << "da.png, ase.png, temporal.png\n";
+            << (r.illuminance_blinds_lx.empty() ? "" : "illuminance_blinds.bin, ") << "da.png, ase.png, temporal.png\n";
   return 0;
 }
 
@@ -432,8 +508,13 @@ apps::CommandRun setup_annual(CLI::App& app) {
       ->capture_default_str();
   app.add_option("--ase-hours", o->annual.ase_hours, "ASE: more than this many occupied hours [0, 8784]")->capture_default_str();
   app.add_option("--blinds-transmittance", o->blinds_transmittance,
-                 "LM-83 blinds: close by the hourly 2 % rule and pass this fraction of the light [0, 1] "
-                 "(one aperture group, neutral filter); sDA is then also given with blinds");
+                 "LM-83 blinds: close by the hourly 2 % rule and pass this fraction of the light [0, 1] (a neutral "
+                 "filter; without --aperture-group all openings are one group); sDA is then also given with blinds, "
+                 "and illuminance_blinds.bin written");
+  app.add_option("--aperture-group", o->aperture_groups,
+                 "LM-83 window group: glass material names of the scene, comma-separated, whose blinds open and close "
+                 "together (repeat for more groups, at most 64); needs --blinds-transmittance. The closed state of a "
+                 "group is simulated only if some occupied hour closes it");
   app.add_option("--out", o->out, "Output directory (created): summary.json, sensors.csv, hours.csv, illuminance.bin, "
                                   "da.png, ase.png, temporal.png");
   app.add_flag("--quiet", o->quiet, "No progress bar or warnings on stderr");

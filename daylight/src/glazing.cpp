@@ -59,9 +59,10 @@ double fresnel_internal_transmittance(double tau_n, double n) {
 void Glazing::validate() const {
   require_in_range("refractive index", refractive_index, 1.0, 5.0);
   const double hi = model == GlazingModel::Fresnel ? fresnel_max_transmittance(refractive_index) : 1.0;
-  if (!(normal_transmittance > 0.0 && normal_transmittance <= hi * (1.0 + 1e-12)))
-    throw InvalidArgument("normal-incidence transmittance " + format_value(normal_transmittance) +
-                          " is out of range (0, " + format_value(hi) + "] for a " + to_string(model) + " pane" +
+  const bool neutral = model == GlazingModel::Neutral;  // τ_n = 0: a black pane
+  if (!((neutral ? normal_transmittance >= 0.0 : normal_transmittance > 0.0) && normal_transmittance <= hi * (1.0 + 1e-12)))
+    throw InvalidArgument("normal-incidence transmittance " + format_value(normal_transmittance) + " is out of range " +
+                          (neutral ? "[0, " : "(0, ") + format_value(hi) + "] for a " + to_string(model) + " pane" +
                           (model == GlazingModel::Fresnel ? " of index " + format_value(refractive_index) : std::string()));
 }
 

@@ -180,7 +180,25 @@ TEST(AnnualCli, BadInputFailsWithOneLineAndWritesNothing) {
       {"--weather '" + (dir / "nope.epw").string() + "'", "nope.epw"},
       {"--weather '" + bad_weather.string() + "' " + kChicago, "2000"},
       {kChicago, "--weather"},
+      {w + "--aperture-group glass_south", "needs --blinds-transmittance"},
   };
+  // Aperture groups name glass materials of the scene (the corner room has glass_south and glass_east).
+  const std::string corner = "annual --quiet --scene '" + kScenes + "/corner_room_two_windows.obj' --sensors '" + kScenes +
+                             "/sidelit_room_sensors.csv' --out '" + (dir / "out").string() + "' " + w +
+                             "--blinds-transmittance 0.2 ";
+  struct CornerCase { std::string args, needle; } corner_cases[] = {
+      {"--aperture-group glass_north", "no glass material named 'glass_north' (glass materials: glass_south, glass_east)"},
+      {"--aperture-group wall", "no glass material named 'wall'"},
+      {"--aperture-group glass_south,", "no glass material named ''"},
+      {"--aperture-group glass_south --aperture-group glass_east,glass_south", "already in aperture group 'glass_south'"},
+  };
+  for (const auto& c : corner_cases) {
+    const auto r = run_daylight(corner + c.args);
+    EXPECT_EQ(r.status, 2) << c.args << "\n" << r.err;
+    EXPECT_NE(r.err.find(c.needle), std::string::npos) << c.args << "\n" << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "out")) << c.args;
+  }
   for (const auto& c : cases) {
     const auto r = run_daylight(base + c.args);
     EXPECT_EQ(r.status, 2) << c.args << "\n" << r.err;
@@ -188,4 +206,62 @@ TEST(AnnualCli, BadInputFailsWithOneLineAndWritesNothing) {
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     EXPECT_FALSE(fs::exists(dir / "out")) << c.args;
   }
+}
+
+// Two aperture groups (IES LM-83 window groups) on the corner room: each is operated by its own direct
+// sun; the summary lists them, hours.csv names the closed ones, and illuminance_blinds.bin holds the
+// hourly values with the blinds as operated — never above the scene as given, and equal to it in every
+// hour with the blinds open.
+TEST(AnnualCli, ApertureGroupsAreOperatedApartAndWritten) {
+  const auto dir = cli_test::scratch("annual_groups");
+  const auto weather = short_year(dir);
+  const auto out = dir / "out";
+  const auto r = run_daylight("annual --quiet --scene '" + kScenes + "/corner_room_two_windows.obj' --sensors '" +
+                              kScenes + "/sidelit_room_sensors.csv' --weather '" + weather.string() + "' " + kChicago +
+                              kLight + "--blinds-transmittance 0.2 --aperture-group glass_south "
+                              "--aperture-group glass_east --out '" + out.string() + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream sf(out / "summary.json");
+  const auto summary = nlohmann::json::parse(sf);
+  const auto& blinds = summary["metrics"]["sda_lm83_blinds"];
+  ASSERT_TRUE(blinds.contains("aperture_groups")) << blinds.dump(1);
+  ASSERT_EQ(blinds["aperture_groups"].size(), 2u);
+  EXPECT_EQ(blinds["aperture_groups"][0]["name"], "glass_south");
+  EXPECT_EQ(blinds["aperture_groups"][1]["name"], "glass_east");
+  std::size_t closed_any = 0;
+  for (const auto& g : blinds["aperture_groups"]) {
+    EXPECT_GT(g["occupied_hours_closed"].get<std::size_t>(), 0u) << g.dump();  // both facades get sun on the 21sts
+    EXPECT_TRUE(g["closed_state_simulated"].get<bool>());
+    closed_any = std::max(closed_any, g["occupied_hours_closed"].get<std::size_t>());
+  }
+  EXPECT_GE(blinds["occupied_hours_closed"].get<std::size_t>(), closed_any);
+  const auto open = apps::read_hourly_matrix(out / "illuminance.bin");
+  const auto shut = apps::read_hourly_matrix(out / "illuminance_blinds.bin");
+  ASSERT_EQ(open.values.size(), shut.values.size());
+  const auto hours = read_output_csv(out / "hours.csv");
+  const std::size_t n = open.columns;
+  const std::size_t closed_col = hours.require_column("blinds_closed_groups", "hours.csv");
+  std::size_t south = 0, east = 0, both = 0;
+  for (std::size_t h = 0; h < open.rows; ++h) {
+    const std::string names = hours.rows[h][closed_col];
+    south += names.find("glass_south") != std::string::npos;
+    east += names.find("glass_east") != std::string::npos;
+    both += names == "glass_south;glass_east";
+    double sum_open = 0.0, sum_shut = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const float a = open.values[h * n + i], b = shut.values[h * n + i];
+      if (names.empty()) {
+        EXPECT_EQ(a, b) << "hour " << h;
+      }
+      EXPECT_LE(b, a * (1.0f + 1e-5f) + 1e-3f) << "hour " << h << " sensor " << i;
+      sum_open += static_cast<double>(a);
+      sum_shut += static_cast<double>(b);
+    }
+    if (!names.empty()) {
+      EXPECT_LT(sum_shut, sum_open) << "hour " << h;
+    }
+  }
+  EXPECT_GT(south, 0u);
+  EXPECT_GT(east, 0u);
+  EXPECT_LT(both, std::max(south, east));  // operated apart: not always together
 }

@@ -220,6 +220,100 @@ TEST(AnnualPipeline, BlindsOnlyRemoveLightAndCloseForLowSun) {
   EXPECT_FALSE(r.hour_info[1].blinds_closed);  // overcast
 }
 
+namespace {
+
+// The corner room (a south and an east window, glazings 0 = glass_south and 1 = glass_east in MTL order)
+// with neutral panes (τ(θ) = τ_n: dimming a pane is then exactly a factor on its light), every third
+// sensor, the few hours plus a June morning whose sun (azimuth ~75°) enters by the east window only.
+dl::AnnualInput corner_input() {
+  dl::AnnualInput in = room_input();
+  const apps::Mesh mesh = apps::load_scene(kScenes + "/corner_room_two_windows.obj", dl::UpAxis::PosZ, 0.0);
+  in.geometry = mesh.geometry();
+  for (auto& g : in.geometry.glazings) g.model = dl::GlazingModel::Neutral;
+  const auto sensors = apps::read_sensors_csv(kScenes + "/sidelit_room_sensors.csv", dl::UpAxis::PosZ, 0.0);
+  in.points.clear();
+  for (std::size_t i = 0; i < sensors.size(); i += 3) in.points.push_back({sensors[i].position, sensors[i].normal});
+  dl::AnnualHour morning;
+  morning.instant = local_instant(6, 21, 7.5);
+  morning.perez = {650.0, 90.0, 15.0, 172};
+  morning.occupied = true;
+  in.hours.push_back(morning);
+  return in;
+}
+
+}  // namespace
+
+TEST(AnnualPipeline, ApertureGroupsEqualTheRunWithTheirPanesDimmed) {
+  // Any direct sun on any point closes groups (threshold 1 lx, 0 % of the points), largest offender first.
+  // Each hour's illuminance with the blinds as operated must equal an independent run, without blinds, of
+  // the scene whose closed groups' panes pass τ_closed × τ_n: E_g⁰ keeps the panes (τ = 0), so the same
+  // rays see the same geometry and τ enters linearly — equal to float precision, not just to the noise.
+  // τ_closed = 0.25: closing the sunny window leaves a quarter of its sun, so the rule closes the other
+  // window too (every group is closed in every sunny hour, the sum over groups is tested); τ_closed = 0:
+  // each hour closes only the window its sun comes through. Hours with every group open: identical to the
+  // scene as given.
+  for (const double closed_tau : {0.25, 0.0}) {
+    dl::AnnualInput in = corner_input();
+    in.annual.aperture_groups = {{"south", {0}, closed_tau}, {"east", {1}, closed_tau}};
+    in.annual.blinds_rule.direct_threshold_lx = 1.0;
+    in.annual.blinds_rule.max_fraction = 0.0;
+    in.annual.keep_blinds_matrix = true;
+    const auto r = dl::run_annual(in);
+    ASSERT_EQ(r.illuminance_blinds_lx.size(), r.illuminance_lx.size());
+    const bool all = closed_tau > 0.0;
+    EXPECT_EQ(r.hour_info[0].blinds_closed_groups, all ? 3u : 1u) << closed_tau;  // June 12:30: south window
+    EXPECT_EQ(r.hour_info[1].blinds_closed_groups, 0u) << closed_tau;             // overcast
+    EXPECT_EQ(r.hour_info[2].blinds_closed_groups, all ? 3u : 1u) << closed_tau;  // December 15:30, sun south-west
+    EXPECT_EQ(r.hour_info[3].blinds_closed_groups, 0u) << closed_tau;             // night
+    EXPECT_EQ(r.hour_info[4].blinds_closed_groups, all ? 3u : 2u) << closed_tau;  // June 07:30: east window
+    EXPECT_EQ(r.area_metrics.group_closed_hours, (std::vector<std::size_t>{all ? 3u : 2u, all ? 3u : 1u}));
+    EXPECT_EQ(r.area_metrics.group_simulated, (std::vector<std::uint8_t>{1, 1}));
+    const std::size_t n = r.points;
+    for (std::size_t h = 0; h < r.hours; ++h) {
+      const std::uint64_t shut = r.hour_info[h].blinds_closed_groups;
+      if (shut == 0) {
+        for (std::size_t i = 0; i < n; ++i) EXPECT_EQ(r.illuminance_blinds_lx[h * n + i], r.illuminance_lx[h * n + i]);
+        continue;
+      }
+      dl::AnnualInput dim = in;
+      dim.annual.aperture_groups.clear();
+      for (std::size_t g = 0; g < 2; ++g)
+        if ((shut >> g) & 1u) dim.geometry.glazings[g].normal_transmittance *= closed_tau;
+      const auto d = dl::run_annual(dim);
+      double sum_b = 0.0, sum_open = 0.0;
+      for (std::size_t i = 0; i < n; ++i) {
+        const double b = r.illuminance_blinds_lx[h * n + i], e = d.illuminance_lx[h * n + i];
+        EXPECT_NEAR(b, e, 1e-5 * e + 1e-3) << "τ " << closed_tau << " hour " << h << " sensor " << i;
+        sum_b += b;
+        sum_open += static_cast<double>(r.illuminance_lx[h * n + i]);
+      }
+      EXPECT_LT(sum_b, 0.9 * sum_open) << "hour " << h;  // closing took light away
+    }
+  }
+}
+
+TEST(AnnualPipeline, ApertureGroupsThatNeverCloseAreNotSimulated) {
+  dl::AnnualInput in = corner_input();
+  in.hours.pop_back();  // no east sun left
+  // Closed blinds that pass no light: closing the south window alone brings every sunny hour within the
+  // 2 % rule, so the east window never closes and its closed state is never simulated.
+  in.annual.aperture_groups = {{"south", {0}, 0.0}, {"east", {1}, 0.0}};
+  const auto r = dl::run_annual(in);
+  EXPECT_EQ(r.area_metrics.group_simulated, (std::vector<std::uint8_t>{1, 0}));
+  EXPECT_EQ(r.area_metrics.group_closed_hours[1], 0u);
+  EXPECT_GT(r.area_metrics.group_closed_hours[0], 0u);
+  ASSERT_TRUE(r.area_metrics.sda_blinds_pct.has_value());
+  for (std::size_t i = 0; i < r.points; ++i) EXPECT_LE(r.point_metrics.da_blinds_pct[i], r.point_metrics.da_pct[i]);
+  // Bad groups: out of range, a glazing in two groups, an empty group, a transmittance outside [0, 1].
+  for (const auto& groups : {std::vector<dl::ApertureGroup>{{"x", {2}, 0.1}},
+                             std::vector<dl::ApertureGroup>{{"a", {0}, 0.1}, {"b", {0, 1}, 0.1}},
+                             std::vector<dl::ApertureGroup>{{"e", {}, 0.1}},
+                             std::vector<dl::ApertureGroup>{{"t", {1}, 1.5}}}) {
+    in.annual.aperture_groups = groups;
+    EXPECT_THROW(dl::run_annual(in), dl::InvalidArgument) << groups[0].name;
+  }
+}
+
 TEST(AnnualPipeline, BadInputIsRefusedBeforeAnyRay) {
   dl::AnnualInput in = base_input();
   EXPECT_THROW(dl::run_annual(in), dl::InvalidArgument);  // no sensors

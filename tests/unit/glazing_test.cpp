@@ -143,7 +143,10 @@ TEST(Glazing, HardCasesAndBadValues) {
   }
   EXPECT_EQ((dl::Glazing{dl::GlazingModel::Neutral, 1.0, 1.52}).transmittance(0.01), 1.0);
   EXPECT_THROW((dl::Glazing{dl::GlazingModel::Fresnel, 0.95, 1.52}).validate(), dl::InvalidArgument);
-  EXPECT_THROW((dl::Glazing{dl::GlazingModel::Neutral, 0.0, 1.52}).validate(), dl::InvalidArgument);
+  EXPECT_NO_THROW((dl::Glazing{dl::GlazingModel::Neutral, 0.0, 1.52}).validate());  // a black pane
+  EXPECT_EQ((dl::Glazing{dl::GlazingModel::Neutral, 0.0, 1.52}).diffuse_transmittance(), 0.0);
+  EXPECT_THROW((dl::Glazing{dl::GlazingModel::Neutral, -0.01, 1.52}).validate(), dl::InvalidArgument);
+  EXPECT_THROW((dl::Glazing{dl::GlazingModel::Fresnel, 0.0, 1.52}).validate(), dl::InvalidArgument);
   EXPECT_THROW((dl::Glazing{dl::GlazingModel::Neutral, 1.2, 1.52}).validate(), dl::InvalidArgument);
   EXPECT_THROW((dl::Glazing{dl::GlazingModel::Fresnel, 0.5, 0.9}).validate(), dl::InvalidArgument);
   EXPECT_NO_THROW((dl::Glazing{dl::GlazingModel::Neutral, 1.0, 1.52}).validate());

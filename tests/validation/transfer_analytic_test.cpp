@@ -384,6 +384,53 @@ TEST(TransferGlazing, TwoPanesGiveTauSquaredAtNormalIncidence) {
   }
 }
 
+TEST(TransferGlazing, SunThroughEachApertureGroupIsItsPanesShare) {
+  // Two panes of different glazings side by side 2 m up (x < 0: τ 0.8, group bit 0; x > 0: τ 0.5, group
+  // bit 1) and a third pane stacked 10 mm above the second (τ 0.9, also group 1): a zenith sun reaches a
+  // point under the first through group 0 alone (0.8), under the second through group 1 alone
+  // (0.5 × 0.9), and a point beyond both panes through no group (1). Per group the split equals the
+  // total for its points and 0 elsewhere; without groups sun_visibility_by_group is sun_visibility.
+  dl::SceneGeometry g;
+  {
+    std::size_t first = g.triangles.size();
+    add_quad(g, {-2, -1, 2}, {-2, 1, 2}, {0, 1, 2}, {0, -1, 2}, 0.0);
+    glaze(g, first, {dl::GlazingModel::Neutral, 0.8, 1.52});
+    first = g.triangles.size();
+    add_quad(g, {0, -1, 2}, {0, 1, 2}, {2, 1, 2}, {2, -1, 2}, 0.0);
+    glaze(g, first, {dl::GlazingModel::Neutral, 0.5, 1.52});
+    first = g.triangles.size();
+    add_quad(g, {0, -1, 2.01}, {0, 1, 2.01}, {2, 1, 2.01}, {2, -1, 2.01}, 0.0);
+    glaze(g, first, {dl::GlazingModel::Neutral, 0.9, 1.52});
+  }
+  add_quad(g, {-9, -9, -1}, {9, -9, -1}, {9, 9, -1}, {-9, 9, -1}, 0.3);  // something opaque, below
+  g.triangle_glazing.resize(g.triangles.size(), -1);
+  const dl::RayScene scene(g);
+  const std::vector<dl::SamplePoint> pts{{{-1, 0, 0}, {0, 0, 1}}, {{1, 0, 0}, {0, 0, 1}}, {{5, 0, 0}, {0, 0, 1}}};
+  const std::vector<std::uint64_t> bits{1, 2, 2};
+  dl::SunSettings ss;
+  ss.disc_samples = 4;
+  std::vector<double> vis(3), plain(3), through(2 * 3);
+  dl::sun_visibility_by_group(scene, pts, {0, 0, 1}, 0.00465, ss, bits, vis, through);
+  dl::sun_visibility(scene, pts, {0, 0, 1}, 0.00465, ss, plain);
+  EXPECT_EQ(vis, plain);
+  EXPECT_NEAR(vis[0], 0.8, 1e-12);
+  EXPECT_NEAR(vis[1], 0.45, 1e-12);
+  EXPECT_NEAR(vis[2], 1.0, 1e-12);
+  EXPECT_DOUBLE_EQ(through[0], vis[0]);
+  EXPECT_EQ(through[1], 0.0);
+  EXPECT_EQ(through[2], 0.0);
+  EXPECT_EQ(through[3 + 0], 0.0);
+  EXPECT_DOUBLE_EQ(through[3 + 1], vis[1]);
+  EXPECT_EQ(through[3 + 2], 0.0);
+  std::vector<double> none(3);
+  dl::sun_visibility_by_group(scene, pts, {0, 0, 1}, 0.00465, ss, {}, none, {});
+  EXPECT_EQ(none, plain);
+  std::vector<double> short_out(3);
+  EXPECT_THROW(dl::sun_visibility_by_group(scene, pts, {0, 0, 1}, 0.00465, ss, bits, vis, short_out), dl::InvalidArgument);
+  EXPECT_THROW(dl::sun_visibility_by_group(scene, pts, {0, 0, 1}, 0.00465, ss, std::vector<std::uint64_t>{1}, vis, through),
+               dl::InvalidArgument);
+}
+
 TEST(TransferGlazing, UniformSkyThroughAHorizontalPaneIsItsDiffuseTransmittance) {
   // A point under a 2 km pane 1 m up, uniform sky: E = π L τ_d, τ_d = 2∫τ(c)c dc (the sliver beyond
   // 89.94° passes < 1e-7). Every estimator: the SH ray set, the sky-patch quadrature, the path tracer.

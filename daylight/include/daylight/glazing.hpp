@@ -18,7 +18,8 @@ enum class GlazingModel {
   /// P(c) = −0.028378 + 3.156075c − 3.058376c² − 1.428919c³ + 4.014235c⁴ − 1.775827c⁵ (P(1) = 0.878830),
   /// scaled to τ_n: τ(c) = τ_n · max(P(c), 0)/P(1). (P is negative below c ≈ 0.0090, ~89.5°: clamped to 0.)
   TregenzaSharples,
-  /// An ideal neutral filter: τ(c) = τ_n at every angle (τ_n = 1 is an open hole; for tests and blinds).
+  /// An ideal neutral filter: τ(c) = τ_n at every angle (τ_n = 1 is an open hole, τ_n = 0 a black pane —
+  /// the closed state of an LM-83 aperture group, annual.hpp; for tests and blinds).
   Neutral,
 };
 
@@ -31,8 +32,8 @@ struct Glazing {
   double normal_transmittance = 0.88;  ///< τ_n, visible (photopic) transmittance at normal incidence
   double refractive_index = 1.52;      ///< n, [1, 5] (Fresnel only)
 
-  /// Throws InvalidArgument for τ_n out of (0, max] or n out of [1, 5]; max = 1, or for Fresnel
-  /// fresnel_max_transmittance(n) (a lossless pane still reflects at its two surfaces).
+  /// Throws InvalidArgument for τ_n out of (0, max] (Neutral: [0, 1]) or n out of [1, 5]; max = 1, or for
+  /// Fresnel fresnel_max_transmittance(n) (a lossless pane still reflects at its two surfaces).
   void validate() const;
   /// τ(c) ∈ [0, 1] for c = |cos θ| (clamped into [0, 1]); τ(1) = τ_n, τ(0) = 0 for the Fresnel and
   /// Tregenza–Sharples panes (grazing light is reflected). Finite for every finite c.

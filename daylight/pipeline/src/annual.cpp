@@ -42,6 +42,12 @@ double thread_cpu_s() {
 
 double process_cpu_s() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
+void add_to(std::atomic<double>& sum, double x) {
+  double expected = sum.load();
+  while (!sum.compare_exchange_weak(expected, expected + x)) {
+  }
+}
+
 int worker_threads(int threads) {
   if (threads > 0) return threads;
   const unsigned h = std::thread::hardware_concurrency();
@@ -56,6 +62,10 @@ struct HourSlot {
   std::vector<double> sh_interreflected;  // SH of the interreflected product (sky + sun's projection)
   std::vector<float> direct_sun_lx;       // per point; empty without a sun
   std::vector<double> sun_interreflected_lx;  // per point (Gather only)
+  // Blinds with aperture groups, hours where some group closes: the direct sun through each group's panes
+  // (groups × points) and, per black-pane variant (Gather only), its sun interreflection.
+  std::vector<float> through_group_lx;
+  std::vector<std::vector<double>> variant_sun_interreflected_lx;
   double sky_s = 0.0, projection_s = 0.0, sun_s = 0.0, bounce_s = 0.0;
 };
 
@@ -77,6 +87,35 @@ inline void accumulate_sh_row(const TransferField& f, std::size_t i, const doubl
     const double* row = L + j * B;
     for (std::size_t b = 0; b < B; ++b) acc[b] += c * row[b];
   }
+}
+
+// One mask per glazing of `g`: bit k set when the glazing belongs to aperture group k. InvalidArgument for
+// a glazing index out of range or in two groups.
+std::vector<std::uint64_t> aperture_group_bits(const std::vector<ApertureGroup>& groups, const SceneGeometry& g) {
+  std::vector<std::uint64_t> bits(g.glazings.size(), 0);
+  for (std::size_t k = 0; k < groups.size(); ++k)
+    for (std::int32_t j : groups[k].glazings) {
+      if (j < 0 || static_cast<std::size_t>(j) >= bits.size())
+        throw InvalidArgument("--aperture-group '" + groups[k].name + "': glazing " + std::to_string(j) +
+                              " out of range [0, " + std::to_string(bits.size()) + ")");
+      if (bits[static_cast<std::size_t>(j)] != 0)
+        throw InvalidArgument("--aperture-group '" + groups[k].name + "': glazing " + std::to_string(j) +
+                              " is already in another aperture group");
+      bits[static_cast<std::size_t>(j)] = std::uint64_t{1} << k;
+    }
+  return bits;
+}
+
+// The scene with the panes of the glazings in `bit`'s group made black (E_g⁰ of annual.hpp): the same
+// panes, now neutral filters of τ = 0, so that the bounce mesh, the vertex supports and the sky-patch
+// quadrature's pane-count categories stay those of the scene as given and only the light through the group
+// changes (an opaque black triangle instead would join the bounce mesh and shift the wall vertices'
+// supports at the window's edges).
+SceneGeometry with_group_black(const SceneGeometry& g, std::span<const std::uint64_t> group_bits, std::uint64_t bit) {
+  SceneGeometry out = g;
+  for (std::size_t j = 0; j < out.glazings.size(); ++j)
+    if (group_bits[j] & bit) out.glazings[j] = {GlazingModel::Neutral, 0.0, out.glazings[j].refractive_index};
+  return out;
 }
 
 }  // namespace
@@ -106,6 +145,12 @@ void AnnualSettings::validate() const {
   udi.validate();
   require_in_range("EN 17037 daylight hours", static_cast<double>(en17037_hours), 1.0, 8784.0, "h");
   if (blinds_transmittance) require_in_range("--blinds-transmittance", *blinds_transmittance, 0.0, 1.0);
+  if (aperture_groups.size() > 64)
+    throw InvalidArgument("--aperture-group: " + std::to_string(aperture_groups.size()) + " aperture groups; at most 64");
+  for (const ApertureGroup& g : aperture_groups) {
+    if (g.glazings.empty()) throw InvalidArgument("--aperture-group '" + g.name + "': no glazing in the group");
+    require_in_range("--blinds-transmittance (aperture group '" + g.name + "')", g.closed_transmittance, 0.0, 1.0);
+  }
   blinds_rule.validate();
 }
 
@@ -205,6 +250,8 @@ AnnualResult run_annual(const AnnualInput& in, const std::function<bool(double)>
       throw InvalidArgument("weather hour " + std::to_string(h) + ": " + e.what());
     }
   }
+  // Aperture groups: one mask per glazing (the refined scene keeps the glazings' indices).
+  const std::vector<std::uint64_t> group_bits = aperture_group_bits(in.annual.aperture_groups, in.geometry);
   auto report = [&](double f) {
     if (progress && !progress(std::clamp(f, 0.0, 1.0))) throw Cancelled();
   };
@@ -276,18 +323,113 @@ AnnualResult run_annual(const AnnualInput& in, const std::function<bool(double)>
   SunSettings sun_settings;
   sun_settings.disc_samples = in.settings.sun_disc_samples;
   sun_settings.threads = 1;  // hours run in parallel
+  tbb::task_arena arena(threads);
+  const auto t_hourly = std::chrono::steady_clock::now();
+
+  // ---- LM-83 blinds: each occupied hour's decision from its direct sun per group (annual.hpp), then the
+  // black-pane transfers of the groups that close in some hour ---------------------------------------------
+  const bool blinds = in.annual.blinds();
+  const bool by_group = !in.annual.aperture_groups.empty();
+  const std::size_t G = by_group ? in.annual.aperture_groups.size() : (blinds ? 1 : 0);
+  std::vector<double> group_tau(G);
+  for (std::size_t g = 0; g < G; ++g)
+    group_tau[g] = by_group ? in.annual.aperture_groups[g].closed_transmittance : *in.annual.blinds_transmittance;
+  std::vector<std::uint64_t> closed(H, 0);  // per hour: the groups closed
+  if (blinds) {
+    std::atomic<double> decide_s{0.0};
+    std::vector<std::size_t> occupied_daylit;
+    for (std::size_t h : daylit)
+      if (in.hours[h].occupied) occupied_daylit.push_back(h);
+    std::vector<BlindsDecision> decision(H);
+    arena.execute([&] {
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, occupied_daylit.size(), 1), [&](const tbb::blocked_range<std::size_t>& range) {
+        const double c = thread_cpu_s();
+        std::vector<double> vis(n), through(by_group ? G * n : 0);
+        std::vector<float> direct(G * n);
+        for (std::size_t k = range.begin(); k != range.end(); ++k) {
+          const std::size_t h = occupied_daylit[k];
+          const SolarPosition& p = suns[h];
+          SkySpec hs = spec;
+          hs.perez = in.hours[h].perez;
+          // Only the sun is used: the same E_vn and direction as the hour's sky below, any Dv/Lz.
+          const Sky sky(hs, p.apparent(), p.earth_sun_distance_au, p.angular_radius_rad, 1.0);
+          if (!sky.has_sun()) continue;
+          const Vec3 sd = sky.sun_direction();
+          if (by_group) sun_visibility_by_group(scene, points, sd, sky.sun_angular_radius_rad(), sun_settings, group_bits, vis, through);
+          else sun_visibility(scene, points, sd, sky.sun_angular_radius_rad(), sun_settings, vis);
+          const std::vector<double>& v = by_group ? through : vis;
+          for (std::size_t g = 0; g < G; ++g)
+            for (std::size_t i = 0; i < n; ++i)
+              direct[g * n + i] = static_cast<float>(direct_sun_illuminance_lx(
+                  v[g * n + i], sky.sun_normal_illuminance_lx(), glm::dot(in.points[i].normal, sd)));
+          std::vector<std::span<const float>> spans;
+          for (std::size_t g = 0; g < G; ++g) spans.emplace_back(direct.data() + g * n, n);
+          decision[h] = lm83_blinds_decision(spans, group_tau, in.annual.blinds_rule);
+        }
+        add_to(decide_s, thread_cpu_s() - c);
+      });
+    });
+    r.timings.blinds_cpu_s += decide_s.load();
+    r.area_metrics.group_closed_hours.assign(G, 0);
+    r.area_metrics.group_simulated.assign(G, 0);
+    for (std::size_t h : occupied_daylit) {
+      const BlindsDecision& d = decision[h];
+      AnnualHourInfo& info = r.hour_info[h];
+      closed[h] = d.closed_groups;
+      info.blinds_closed_groups = d.closed_groups;
+      info.blinds_closed = d.closed_groups != 0;
+      info.blinds_comply = d.complies;
+      r.area_metrics.blinds_closed_hours += info.blinds_closed ? 1 : 0;
+      r.area_metrics.blinds_noncompliant_hours += d.complies ? 0 : 1;
+      for (std::size_t g = 0; g < G; ++g) r.area_metrics.group_closed_hours[g] += (d.closed_groups >> g) & 1u;
+    }
+  }
+  // The black-pane variants E_g⁰ (aperture groups only; without groups E_g⁰ = 0).
+  struct BlackVariant {
+    std::size_t group = 0;
+    SensorSkyTransfer sky;
+    std::unique_ptr<RayScene> scene;            // kept for the Gather sun bounce
+    std::unique_ptr<SunBounceGather> gather;
+  };
+  std::vector<BlackVariant> variants;
+  std::vector<int> variant_of_group(G, -1);
+  if (by_group) {
+    std::uint64_t ever = 0;
+    for (std::uint64_t m : closed) ever |= m;
+    const double c = process_cpu_s();
+    for (std::size_t g = 0; g < G; ++g) {
+      if (!((ever >> g) & 1u)) continue;
+      const SceneGeometry black = with_group_black(in.geometry, group_bits, std::uint64_t{1} << g);
+      SensorTransfer t = compute_sensor_transfer(black, points, in.settings.transfer_settings(need_patches),
+                                                 [&](double) { report(0.4); return true; });
+      if (t.sky.interreflected_patches.subdivision != T.interreflected_patches.subdivision ||
+          t.sky.interreflected_patches.group != T.interreflected_patches.group ||
+          t.sky.direct_patches.subdivision != T.direct_patches.subdivision)
+        throw std::logic_error("annual: a black-pane transfer with another sky-patch layout");
+      BlackVariant v;
+      v.group = g;
+      v.sky = std::move(t.sky);
+      if (sun_bounce == SunBounceMethod::Gather) {
+        v.scene = std::move(t.scene);
+        v.gather = std::make_unique<SunBounceGather>(*v.scene, points, in.settings.sun_bounce_rays, in.settings.seed + 7,
+                                                     in.settings.threads, in.settings.bounces, in.settings.bounce_rays);
+      }
+      variant_of_group[g] = static_cast<int>(variants.size());
+      variants.push_back(std::move(v));
+      r.area_metrics.group_simulated[g] = 1;
+    }
+    r.timings.blinds_cpu_s += process_cpu_s() - c;
+  }
 
   // ---- The hours, in blocks ------------------------------------------------------------------------------
   r.illuminance_lx.assign(H * n, 0.0f);
-  const bool blinds = in.annual.blinds_transmittance.has_value();
-  const double tau = blinds ? *in.annual.blinds_transmittance : 1.0;
+  if (blinds && in.annual.keep_blinds_matrix) r.illuminance_blinds_lx.assign(H * n, 0.0f);
   std::vector<std::size_t> direct_hours(n, 0), blinds_da_hours(n, 0);
   std::vector<std::uint8_t> all_occupied(H);
   for (std::size_t h = 0; h < H; ++h) all_occupied[h] = in.hours[h].occupied ? 1 : 0;
-  const auto t_hourly = std::chrono::steady_clock::now();
-  tbb::task_arena arena(threads);
   std::vector<HourSlot> slots(kHourBlock);
   std::vector<double> block_out;  // hours × points of the block, before the sun
+  std::vector<std::vector<double>> variant_out(variants.size());  // the same per black-pane variant
   std::vector<double> Ld, Li, Lsh, Lshi, Lg;
   std::atomic<std::uint64_t> sun_rays{0};
   for (std::size_t b0 = 0; b0 < daylit.size(); b0 += kHourBlock) {
@@ -332,7 +474,18 @@ AnnualResult run_annual(const AnnualInput& in, const std::function<bool(double)>
           if (sky.has_sun()) {
             const Vec3 s = sky.sun_direction();
             std::vector<double> vis(n, 0.0);
-            sun_visibility(scene, points, s, sky.sun_angular_radius_rad(), sun_settings, vis);
+            const bool split = by_group && closed[slot.hour] != 0;
+            if (split) {
+              std::vector<double> through(G * n);
+              sun_visibility_by_group(scene, points, s, sky.sun_angular_radius_rad(), sun_settings, group_bits, vis, through);
+              slot.through_group_lx.resize(G * n);
+              for (std::size_t g = 0; g < G; ++g)
+                for (std::size_t i = 0; i < n; ++i)
+                  slot.through_group_lx[g * n + i] = static_cast<float>(direct_sun_illuminance_lx(
+                      through[g * n + i], sky.sun_normal_illuminance_lx(), glm::dot(in.points[i].normal, s)));
+            } else {
+              sun_visibility(scene, points, s, sky.sun_angular_radius_rad(), sun_settings, vis);
+            }
             sun_rays += static_cast<std::uint64_t>(n) * static_cast<std::uint64_t>(sun_settings.disc_samples);
             slot.direct_sun_lx.resize(n);
             for (std::size_t i = 0; i < n; ++i)
@@ -355,6 +508,15 @@ AnnualResult run_annual(const AnnualInput& in, const std::function<bool(double)>
               slot.sun_interreflected_lx.assign(n, 0.0);
               gather->evaluate(s, sky.sun_normal_illuminance_lx(), sky.sun_angular_radius_rad(), sun_settings,
                                slot.sun_interreflected_lx);
+              if (split) {
+                slot.variant_sun_interreflected_lx.resize(variants.size());
+                for (std::size_t v = 0; v < variants.size(); ++v) {
+                  if (!((closed[slot.hour] >> variants[v].group) & 1u)) continue;
+                  slot.variant_sun_interreflected_lx[v].assign(n, 0.0);
+                  variants[v].gather->evaluate(s, sky.sun_normal_illuminance_lx(), sky.sun_angular_radius_rad(),
+                                               sun_settings, slot.variant_sun_interreflected_lx[v]);
+                }
+              }
             }
             slot.bounce_s = thread_cpu_s() - c1;
           }
@@ -369,105 +531,108 @@ AnnualResult run_annual(const AnnualInput& in, const std::function<bool(double)>
     }
 
     // The product: per point, the block's hours as contiguous columns (patch hours and SH hours apart).
+    // Tv: the scene's transfer or a black-pane variant's; need_bit ≠ 0: only the hours where that group is
+    // closed (the other columns of `out` stay 0).
     std::atomic<double> product_s{0.0};
-    block_out.assign(B * n, 0.0);
-    for (int pass = 0; pass < 2; ++pass) {
-      const SkyBasis want = pass == 0 ? SkyBasis::Patches : SkyBasis::SphericalHarmonics;
-      std::vector<std::size_t> cols;
-      for (std::size_t b = 0; b < B; ++b)
-        if (slots[b].sky.basis == want) cols.push_back(b);
-      if (cols.empty()) continue;
-      const std::size_t C = cols.size();
-      const bool patch_ir = want == SkyBasis::Patches && ir_patches &&
-                            std::all_of(cols.begin(), cols.end(), [&](std::size_t b) {
-                              return !slots[b].sky.interreflected_patches_cd_m2.empty();
-                            });
-      Lg.assign(C, 0.0);
-      for (std::size_t c = 0; c < C; ++c) Lg[c] = slots[cols[c]].sky.ground_luminance_cd_m2;
-      if (want == SkyBasis::Patches) {
-        if (!T.has_patches()) throw std::logic_error("annual: a sky in patches without the patch transfer");
-        const std::size_t P = slots[cols[0]].sky.direct_patches_cd_m2.size();
-        Ld.assign(P * C, 0.0);
-        for (std::size_t c = 0; c < C; ++c)
-          for (std::size_t p = 0; p < P; ++p) Ld[p * C + c] = slots[cols[c]].sky.direct_patches_cd_m2[p];
-        if (patch_ir) {
-          const std::size_t Q = slots[cols[0]].sky.interreflected_patches_cd_m2.size();
-          Li.assign(Q * C, 0.0);
+    auto product = [&](const SensorSkyTransfer& Tv, std::uint64_t need_bit, std::vector<double>& out) {
+      const bool tv_bounce = !Tv.interreflected.sky.empty();
+      const bool tv_ir_patches = tv_bounce && !Tv.interreflected_patches.empty();
+      out.assign(B * n, 0.0);
+      for (int pass = 0; pass < 2; ++pass) {
+        const SkyBasis want = pass == 0 ? SkyBasis::Patches : SkyBasis::SphericalHarmonics;
+        std::vector<std::size_t> cols;
+        for (std::size_t b = 0; b < B; ++b)
+          if (slots[b].sky.basis == want && (need_bit == 0 || (closed[slots[b].hour] & need_bit))) cols.push_back(b);
+        if (cols.empty()) continue;
+        const std::size_t C = cols.size();
+        const bool patch_ir = want == SkyBasis::Patches && tv_ir_patches &&
+                              std::all_of(cols.begin(), cols.end(), [&](std::size_t b) {
+                                return !slots[b].sky.interreflected_patches_cd_m2.empty();
+                              });
+        Lg.assign(C, 0.0);
+        for (std::size_t c = 0; c < C; ++c) Lg[c] = slots[cols[c]].sky.ground_luminance_cd_m2;
+        if (want == SkyBasis::Patches) {
+          if (!Tv.has_patches()) throw std::logic_error("annual: a sky in patches without the patch transfer");
+          const std::size_t P = slots[cols[0]].sky.direct_patches_cd_m2.size();
+          Ld.assign(P * C, 0.0);
           for (std::size_t c = 0; c < C; ++c)
-            for (std::size_t q = 0; q < Q; ++q) Li[q * C + c] = slots[cols[c]].sky.interreflected_patches_cd_m2[q];
+            for (std::size_t p = 0; p < P; ++p) Ld[p * C + c] = slots[cols[c]].sky.direct_patches_cd_m2[p];
+          if (patch_ir) {
+            const std::size_t Q = slots[cols[0]].sky.interreflected_patches_cd_m2.size();
+            Li.assign(Q * C, 0.0);
+            for (std::size_t c = 0; c < C; ++c)
+              for (std::size_t q = 0; q < Q; ++q) Li[q * C + c] = slots[cols[c]].sky.interreflected_patches_cd_m2[q];
+          }
+        } else {
+          Lsh.assign(K * C, 0.0);
+          for (std::size_t c = 0; c < C; ++c)
+            for (std::size_t j = 0; j < K; ++j) Lsh[j * C + c] = slots[cols[c]].sky.sh_cd_m2[j];
         }
-      } else {
-        Lsh.assign(K * C, 0.0);
-        for (std::size_t c = 0; c < C; ++c)
-          for (std::size_t j = 0; j < K; ++j) Lsh[j * C + c] = slots[cols[c]].sky.sh_cd_m2[j];
-      }
-      if (bounce && !patch_ir) {
-        Lshi.assign(K * C, 0.0);
-        for (std::size_t c = 0; c < C; ++c)
-          for (std::size_t j = 0; j < K; ++j) Lshi[j * C + c] = slots[cols[c]].sh_interreflected[j];
-      }
-      arena.execute([&] {
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 64), [&](const tbb::blocked_range<std::size_t>& range) {
-          const double pc0 = thread_cpu_s();
-          std::vector<double> acc(C);
-          for (std::size_t i = range.begin(); i != range.end(); ++i) {
-            std::fill(acc.begin(), acc.end(), 0.0);
-            if (want == SkyBasis::Patches) accumulate_patch_row(T.direct_patches, i, Ld.data(), C, acc.data());
-            else accumulate_sh_row(T.direct, i, Lsh.data(), C, acc.data());
-            double Tg = T.direct.ground[i];
-            if (bounce) {
-              if (patch_ir) accumulate_patch_row(T.interreflected_patches, i, Li.data(), C, acc.data());
-              else accumulate_sh_row(T.interreflected, i, Lshi.data(), C, acc.data());
-              Tg += T.interreflected.ground[i];
+        if (tv_bounce && !patch_ir) {
+          Lshi.assign(K * C, 0.0);
+          for (std::size_t c = 0; c < C; ++c)
+            for (std::size_t j = 0; j < K; ++j) Lshi[j * C + c] = slots[cols[c]].sh_interreflected[j];
+        }
+        arena.execute([&] {
+          tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 64), [&](const tbb::blocked_range<std::size_t>& range) {
+            const double pc0 = thread_cpu_s();
+            std::vector<double> acc(C);
+            for (std::size_t i = range.begin(); i != range.end(); ++i) {
+              std::fill(acc.begin(), acc.end(), 0.0);
+              if (want == SkyBasis::Patches) accumulate_patch_row(Tv.direct_patches, i, Ld.data(), C, acc.data());
+              else accumulate_sh_row(Tv.direct, i, Lsh.data(), C, acc.data());
+              double Tg = Tv.direct.ground[i];
+              if (tv_bounce) {
+                if (patch_ir) accumulate_patch_row(Tv.interreflected_patches, i, Li.data(), C, acc.data());
+                else accumulate_sh_row(Tv.interreflected, i, Lshi.data(), C, acc.data());
+                Tg += Tv.interreflected.ground[i];
+              }
+              for (std::size_t c = 0; c < C; ++c) out[cols[c] * n + i] = kPi * (acc[c] + Tg * Lg[c]);
             }
-            for (std::size_t c = 0; c < C; ++c) block_out[cols[c] * n + i] = kPi * (acc[c] + Tg * Lg[c]);
-          }
-          double expected = product_s.load();
-          const double add = thread_cpu_s() - pc0;
-          while (!product_s.compare_exchange_weak(expected, expected + add)) {
-          }
+            add_to(product_s, thread_cpu_s() - pc0);
+          });
         });
-      });
-    }
+      }
+    };
+    product(T, 0, block_out);
+    for (std::size_t v = 0; v < variants.size(); ++v)
+      product(variants[v].sky, std::uint64_t{1} << variants[v].group, variant_out[v]);
     // Assembly: total = sky + ground + interreflected (+ sun); ASE's direct-sun hours; the blinds.
     const double ca0 = thread_cpu_s();
-    std::vector<float> blinds_row(blinds ? n : 0);
     for (std::size_t b = 0; b < B; ++b) {
       const HourSlot& slot = slots[b];
       float* row = r.illuminance_lx.data() + slot.hour * n;
       const double* out = block_out.data() + b * n;
+      const bool occupied = in.hours[slot.hour].occupied;
+      const std::uint64_t shut = closed[slot.hour];
+      float* blinds_row = r.illuminance_blinds_lx.empty() ? nullptr : r.illuminance_blinds_lx.data() + slot.hour * n;
       for (std::size_t i = 0; i < n; ++i) {
         double e = out[i];
         if (!slot.direct_sun_lx.empty()) e += static_cast<double>(slot.direct_sun_lx[i]);
         if (!slot.sun_interreflected_lx.empty()) e += slot.sun_interreflected_lx[i];
         row[i] = static_cast<float>(std::max(e, 0.0));
+        if (!blinds) continue;
+        // E_blinds = E − Σ_{g closed} (1 − τ_g)(E − E_g⁰) (annual.hpp); E_g⁰ = 0 without groups.
+        double eb = e;
+        if (shut != 0 && !by_group) eb = group_tau[0] * e;
+        for (std::size_t v = 0; shut != 0 && v < variants.size(); ++v) {
+          const std::size_t g = variants[v].group;
+          if (!((shut >> g) & 1u)) continue;
+          double e0 = variant_out[v][b * n + i];
+          if (!slot.direct_sun_lx.empty())
+            e0 += static_cast<double>(slot.direct_sun_lx[i]) - static_cast<double>(slot.through_group_lx[g * n + i]);
+          if (!slot.variant_sun_interreflected_lx.empty()) e0 += slot.variant_sun_interreflected_lx[v][i];
+          eb -= (1.0 - group_tau[g]) * (e - e0);
+        }
+        eb = std::max(eb, 0.0);
+        if (blinds_row) blinds_row[i] = static_cast<float>(eb);
+        if (occupied) blinds_da_hours[i] += eb >= in.annual.da_threshold_lx ? 1 : 0;
       }
-      if (slot.direct_sun_lx.empty()) {
-        if (blinds && in.hours[slot.hour].occupied)
-          for (std::size_t i = 0; i < n; ++i) blinds_da_hours[i] += static_cast<double>(row[i]) >= in.annual.da_threshold_lx ? 1 : 0;
-        continue;
-      }
+      if (slot.direct_sun_lx.empty()) continue;
       ++r.sun_hours;
-      const bool occupied = in.hours[slot.hour].occupied;
       if (occupied)
         for (std::size_t i = 0; i < n; ++i)
           direct_hours[i] += static_cast<double>(slot.direct_sun_lx[i]) >= in.annual.ase_threshold_lx ? 1 : 0;
-      if (blinds) {
-        // One aperture group (the scene's openings), closed blinds a neutral filter of transmittance τ.
-        const std::array<std::span<const float>, 1> groups{std::span<const float>(slot.direct_sun_lx)};
-        const std::array<double, 1> taus{tau};
-        const BlindsDecision d = lm83_blinds_decision(groups, taus, in.annual.blinds_rule);
-        AnnualHourInfo& info = r.hour_info[slot.hour];
-        info.blinds_closed = d.closed_groups != 0;
-        info.blinds_comply = d.complies;
-        if (occupied) {
-          r.area_metrics.blinds_closed_hours += info.blinds_closed ? 1 : 0;
-          r.area_metrics.blinds_noncompliant_hours += d.complies ? 0 : 1;
-          const double f = info.blinds_closed ? tau : 1.0;
-          for (std::size_t i = 0; i < n; ++i)
-            blinds_da_hours[i] += f * static_cast<double>(row[i]) >= in.annual.da_threshold_lx ? 1 : 0;
-        }
-      }
     }
     r.timings.product_cpu_s += product_s.load() + (thread_cpu_s() - ca0);
     report(0.4 + 0.55 * static_cast<double>(b0 + B) / static_cast<double>(daylit.size()));

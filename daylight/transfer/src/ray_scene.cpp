@@ -135,8 +135,10 @@ RayScene::RayScene(const SceneGeometry& geometry) : m_impl(std::make_unique<Impl
   if (rtcGetDeviceError(s.device) != RTC_ERROR_NONE) throw std::runtime_error("Embree: scene build failed");
 }
 
-double RayScene::Impl::pane_transmittance(const RTCRay& ray, int* panes_out) const {
+double RayScene::Impl::pane_transmittance(const RTCRay& ray, int* panes_out, const std::uint64_t* group_bits_of_glazing,
+                                          std::uint64_t* groups_out) const {
   if (panes_out) *panes_out = 0;
+  if (groups_out) *groups_out = 0;
   if (!glass || !(ray.tfar > ray.tnear)) return 1.0;
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
@@ -157,8 +159,10 @@ double RayScene::Impl::pane_transmittance(const RTCRay& ray, int* panes_out) con
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) break;
     const std::uint32_t tri = glass_triangle[rh.hit.primID];
     const double c = std::abs(glm::dot(d, face_normal[tri])) / len;
-    tau *= pane_tau[static_cast<std::size_t>(g.triangle_glazing[tri])](c);
+    const auto glazing = static_cast<std::size_t>(g.triangle_glazing[tri]);
+    tau *= pane_tau[glazing](c);
     if (panes_out) ++*panes_out;
+    if (groups_out && group_bits_of_glazing) *groups_out |= group_bits_of_glazing[glazing];
     t0 = rh.ray.tfar + step;
     if (!(t0 < ray.tfar)) break;
   }

@@ -41,8 +41,11 @@ struct RayScene::Impl {
   // pane (so a ray through the shared edge of two triangles of one pane counts it once; panes of a
   // double-glazing unit, millimetres apart, both count). At most kMaxPanes panes per ray.
   static constexpr int kMaxPanes = 64;
-  // panes_out (optional): how many panes the ray crossed.
-  double pane_transmittance(const RTCRay& ray, int* panes_out = nullptr) const;
+  // panes_out (optional): how many panes the ray crossed. group_bits_of_glazing (optional, one mask per
+  // SceneGeometry::glazings entry) with groups_out: the OR of the masks of the panes crossed (aperture
+  // groups, sun_visibility_by_group).
+  double pane_transmittance(const RTCRay& ray, int* panes_out = nullptr,
+                            const std::uint64_t* group_bits_of_glazing = nullptr, std::uint64_t* groups_out = nullptr) const;
 
   // Slab test: can a ray from o along d (t > 0) meet the (slightly enlarged) scene box?
   bool may_hit(const Vec3& o, const Vec3& d) const {

@@ -38,8 +38,11 @@ void check_sun(const Vec3& s, double radius_rad, const SunSettings& settings) {
 }
 
 // Fraction of the disc visible from origin o (rays not reaching the scene box count as visible).
+// With group_bits (one aperture-group mask per glazing) and through (one slot per group): each visible
+// disc ray also adds its share to through[g] of every group g whose panes it crosses.
 double disc_visibility(const RayScene::Impl& impl, const Vec3& o, const Vec3& s, const Vec3& b1, const Vec3& b2,
-                       double cos_r, int K, std::vector<RTCRay>& rays, std::uint64_t& traced) {
+                       double cos_r, int K, std::vector<RTCRay>& rays, std::uint64_t& traced,
+                       const std::uint64_t* group_bits = nullptr, double* through = nullptr) {
   rays.clear();
   double visible = 0.0;
   for (int k = 0; k < K; ++k) {
@@ -56,8 +59,19 @@ double disc_visibility(const RayScene::Impl& impl, const Vec3& o, const Vec3& s,
     rtcInitIntersectContext(&ctx);
     rtcOccluded1M(impl.scene, &ctx, rays.data(), static_cast<unsigned>(rays.size()), sizeof(RTCRay));
     traced += rays.size();
-    for (const RTCRay& r : rays)
-      if (r.tfar >= 0.0f) visible += impl.glass ? impl.pane_transmittance(r) : 1.0;  // × τ(θ_sun) of panes
+    for (const RTCRay& r : rays) {
+      if (r.tfar < 0.0f) continue;
+      if (!impl.glass) {
+        visible += 1.0;
+        continue;
+      }
+      std::uint64_t groups = 0;
+      const double tau = impl.pane_transmittance(r, nullptr, group_bits, &groups);  // × τ(θ_sun) of panes
+      visible += tau;
+      if (through)
+        for (int g = 0; groups != 0; ++g, groups >>= 1)
+          if (groups & 1u) through[g] += tau / K;
+    }
   }
   return visible / K;
 }
@@ -97,9 +111,30 @@ void batch_disc_visibility(const RayScene::Impl& impl, std::span<const Vec3> ori
 
 void sun_visibility(const RayScene& scene, std::span<const SamplePoint> points, const Vec3& s,
                     double radius_rad, const SunSettings& settings, std::span<double> out) {
+  sun_visibility_by_group(scene, points, s, radius_rad, settings, {}, out, {});
+}
+
+void sun_visibility_by_group(const RayScene& scene, std::span<const SamplePoint> points, const Vec3& s,
+                             double radius_rad, const SunSettings& settings,
+                             std::span<const std::uint64_t> group_bits_of_glazing, std::span<double> out,
+                             std::span<double> through_group_out) {
   check_sun(s, radius_rad, settings);
   if (out.size() != points.size()) throw InvalidArgument("sun_visibility: output size must equal the point count");
   const RayScene::Impl& impl = scene.impl();
+  const std::size_t n = points.size();
+  int groups = 0;
+  if (!group_bits_of_glazing.empty()) {
+    if (group_bits_of_glazing.size() != impl.geometry.glazings.size())
+      throw InvalidArgument("sun_visibility_by_group: " + std::to_string(group_bits_of_glazing.size()) +
+                            " group masks for " + std::to_string(impl.geometry.glazings.size()) + " glazings");
+    std::uint64_t all = 0;
+    for (std::uint64_t m : group_bits_of_glazing) all |= m;
+    while (groups < 64 && (all >> groups) != 0) ++groups;
+  }
+  if (groups == 0 ? !through_group_out.empty() : through_group_out.size() != static_cast<std::size_t>(groups) * n)
+    throw InvalidArgument("sun_visibility_by_group: the per-group output must hold groups × points values");
+  std::fill(through_group_out.begin(), through_group_out.end(), 0.0);
+  const std::uint64_t* bits = groups > 0 ? group_bits_of_glazing.data() : nullptr;
   Vec3 b1, b2;
   orthonormal_basis(s, b1, b2);
   const double cos_r = std::cos(radius_rad);
@@ -108,14 +143,18 @@ void sun_visibility(const RayScene& scene, std::span<const SamplePoint> points, 
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 256), [&](const tbb::blocked_range<std::size_t>& r) {
       std::vector<RTCRay> rays;
+      std::vector<double> through(static_cast<std::size_t>(groups));
       std::uint64_t traced = 0;
       for (std::size_t p = r.begin(); p != r.end(); ++p) {
-        const Vec3 n = glm::normalize(points[p].normal);
-        if (s.z <= 0.0 || glm::dot(n, s) <= 0.0) {
+        const Vec3 nrm = glm::normalize(points[p].normal);
+        if (s.z <= 0.0 || glm::dot(nrm, s) <= 0.0) {
           out[p] = 0.0;
           continue;
         }
-        out[p] = disc_visibility(impl, points[p].position + eps * n, s, b1, b2, cos_r, settings.disc_samples, rays, traced);
+        std::fill(through.begin(), through.end(), 0.0);
+        out[p] = disc_visibility(impl, points[p].position + eps * nrm, s, b1, b2, cos_r, settings.disc_samples, rays,
+                                 traced, bits, through.data());
+        for (int g = 0; g < groups; ++g) through_group_out[static_cast<std::size_t>(g) * n + p] = through[static_cast<std::size_t>(g)];
       }
     });
   });

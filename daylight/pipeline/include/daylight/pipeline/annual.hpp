@@ -27,12 +27,23 @@
 // Deterministic: each hour's sky and sun depend only on that hour; the products run in a fixed order; the
 // results do not depend on the thread count.
 //
-// LM-83 blinds (annual_metrics.hpp lm83_blinds_decision): when `blinds_transmittance` is set, every hour
-// whose direct sun puts more than 2 % of the points at ≥ 1000 lx closes the blinds; sDA is reported with and
-// without them. Today the scene's openings form one aperture group (the transfer cannot yet tell which
-// opening a ray passes, nor hold a glazing or blinds material), and closed blinds are modelled as a
-// neutral filter: every light path through the openings (sky, sun, interreflections) is scaled by the
-// transmittance in closed hours. Per-group operation and diffusing blinds need glazing in the transfer.
+// LM-83 blinds (annual_metrics.hpp lm83_blinds_decision), decided in the occupied hours with a sun:
+//   - aperture groups (AnnualSettings::aperture_groups, IES LM-83 "window groups"; the program makes one
+//     per `--aperture-group` list of glass materials): each hour's direct sun through each group's panes
+//     (sun_visibility_by_group) decides which groups close, largest offender first, until at most 2 % of
+//     the points get ≥ 1000 lx of direct sun. A closed group passes closed_transmittance of the light
+//     that enters through its panes (a neutral filter, on sky, sun and interreflected light alike):
+//         E_blinds = E − Σ_{g closed} (1 − τ_g)(E − E_g⁰),
+//     E_g⁰ = the illuminance with group g's panes black (neutral filters of τ = 0): a second transfer of the scene so
+//     changed, computed only for groups that close in some occupied hour (simulate only what an hour
+//     needs). It traces the same rays through the same geometry as the scene's own transfer (only τ
+//     changes), so for light that crosses one group's panes once E_blinds equals a run with the closed
+//     panes dimmed to τ_g·τ (tested to float precision); light through panes of two groups (a window seen
+//     through another) is taken off twice.
+//     Panes outside every group and unglazed openings have no blinds.
+//   - no groups: the scene's openings form one group, and closing it scales all the light by
+//     blinds_transmittance (E_blinds = τ E; no second transfer).
+// Unoccupied hours keep the blinds open. sDA is reported with and without blinds.
 //
 // Units: illuminance lx, irradiance W/m², angles rad, times Instant (UT + ΔT).
 
@@ -70,6 +81,13 @@ enum class SunBounceMethod {
 std::string to_string(SunBounceMethod m);          ///< "patches", "gather", "none"
 SunBounceMethod parse_sun_bounce_method(std::string_view text);  ///< InvalidArgument listing the names
 
+/// An IES LM-83 aperture group: the panes of some glazings whose blinds open and close together.
+struct ApertureGroup {
+  std::string name;                    ///< for the outputs (the program: its glass material names)
+  std::vector<std::int32_t> glazings;  ///< indices into SceneGeometry::glazings, not empty
+  double closed_transmittance = 0.0;   ///< fraction of the group's light passed with blinds closed, [0, 1]
+};
+
 /// What the annual run computes and how (the transfer and sky basis come from StudySettings).
 struct AnnualSettings {
   /// Each hour's Dv/Lz: 0 (default) = the fine sky patches' own quadrature, computed with the projection
@@ -84,9 +102,15 @@ struct AnnualSettings {
   double ase_hours = 250.0;         ///< ASE: more than this many hours, [0, 8784]
   UdiBands udi;                     ///< 100, 300, 3000 lx
   std::size_t en17037_hours = 4380; ///< EN 17037 daylight hours (half the year)
-  /// LM-83 blinds: set = blinds close by the hourly rule and pass this fraction of the light, [0, 1].
+  /// LM-83 blinds without aperture groups: set = the openings' blinds close by the hourly rule and pass
+  /// this fraction of the light, [0, 1]. Ignored when aperture_groups is not empty.
   std::optional<double> blinds_transmittance;
+  /// LM-83 blinds per aperture group (at most 64; a glazing in at most one group).
+  std::vector<ApertureGroup> aperture_groups;
   BlindsRule blinds_rule;           ///< ≥ 1000 lx on more than 2 % of the points
+  /// Keep the hourly illuminance with the blinds as operated (AnnualResult::illuminance_blinds_lx).
+  bool keep_blinds_matrix = false;
+  bool blinds() const { return blinds_transmittance.has_value() || !aperture_groups.empty(); }
   void validate() const;            ///< InvalidArgument naming the program option
 };
 
@@ -113,7 +137,8 @@ struct AnnualHourInfo {
   int clearness_bin = 0;               ///< Perez bin 1…8 (0 when dark)
   bool perez_guarded = false;          ///< a Perez distribution guard fired (perez.hpp)
   SkyBasis basis = SkyBasis::Patches;
-  bool blinds_closed = false;          ///< LM-83 blinds closed this hour
+  bool blinds_closed = false;          ///< LM-83 blinds closed this hour (some group)
+  std::uint64_t blinds_closed_groups = 0;  ///< bit g: aperture group g closed (bit 0 without groups)
   bool blinds_comply = true;           ///< ≤ 2 % of the points above 1000 lx after closing
   float median_lx = 0.0f;              ///< median illuminance over the points (equal weights)
 };
@@ -134,6 +159,8 @@ struct AnnualAreaMetrics {
   std::optional<double> sda_blinds_pct;       ///< with the LM-83 blinds schedule
   std::size_t blinds_closed_hours = 0;        ///< occupied hours with blinds closed
   std::size_t blinds_noncompliant_hours = 0;  ///< occupied hours still above 2 % with blinds closed
+  std::vector<std::size_t> group_closed_hours;  ///< per aperture group: occupied hours closed
+  std::vector<std::uint8_t> group_simulated;    ///< per aperture group: its black-pane transfer was computed
   double ase_pct = 0.0;                       ///< ASE_X,Y (direct sun alone, blinds open)
   int leed_v41_points = 0;                    ///< from the sDA LM-83 asks for (with blinds when given)
   int leed_v4_points = 0;
@@ -151,6 +178,7 @@ struct AnnualTimings {
   double sun_bounce_cpu_s = 0.0;  ///< the sun's interreflection (Gather; ~0 for Patches)
   double product_cpu_s = 0.0;     ///< the dot products (sparse × dense per hour block) and assembly
   double metrics_cpu_s = 0.0;     ///< DA … EN 17037 and the medians
+  double blinds_cpu_s = 0.0;      ///< the blinds' decisions (sun by group) and the black-pane transfers
   double hourly_wall_s = 0.0;     ///< everything after the transfer
   double total_wall_s = 0.0, total_cpu_s = 0.0;
 };
@@ -159,6 +187,8 @@ struct AnnualResult {
   std::size_t hours = 0, points = 0;
   std::vector<float> illuminance_lx;     ///< hours × points, row-major, total (sky + ground + sun +
                                          ///< interreflected), the scene as given (no blinds)
+  std::vector<float> illuminance_blinds_lx;  ///< the same with the LM-83 blinds as operated
+                                             ///< (AnnualSettings::keep_blinds_matrix; else empty)
   std::vector<AnnualHourInfo> hour_info; ///< per hour
   AnnualPointMetrics point_metrics;
   AnnualAreaMetrics area_metrics;

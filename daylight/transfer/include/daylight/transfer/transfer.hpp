@@ -319,6 +319,17 @@ struct SunSettings {
 void sun_visibility(const RayScene& scene, std::span<const SamplePoint> points, const Vec3& unit_sun_direction,
                     double sun_angular_radius_rad, const SunSettings& settings, std::span<double> visibility_out);
 
+/// sun_visibility split by aperture group (IES LM-83 window groups): group_bits_of_glazing holds one mask
+/// per SceneGeometry::glazings entry (bit g: the glazing belongs to group g; empty = no groups, then
+/// through_group_out must be empty). through_group_out (groups × points, group-major; groups = one past the
+/// highest bit used, ≤ 64) receives the part of visibility_out that passed a pane of each group: a disc ray
+/// through panes of two groups counts in both; a ray through an opening without a grouped pane in none.
+/// visibility_out is the same as sun_visibility's.
+void sun_visibility_by_group(const RayScene& scene, std::span<const SamplePoint> points, const Vec3& unit_sun_direction,
+                             double sun_angular_radius_rad, const SunSettings& settings,
+                             std::span<const std::uint64_t> group_bits_of_glazing, std::span<double> visibility_out,
+                             std::span<double> through_group_out);
+
 /// The sun's interreflected illuminance (method measured in references/transfer_accuracy.md).
 /// Precomputation: `rays` cosine-distributed rays per point and `vertex_rays` per mesh vertex find the
 /// surfaces they see (stored per hit: triangle, barycentrics, and for the points the hit position and face
