@@ -2,9 +2,24 @@
 // (render/gl) into an EXR of absolute luminance (cd/m², plus linear RGB) and/or a tone-mapped or
 // false-colour PNG. The precomputation (per-vertex transfer, sun visibility and bounce) is in
 // gl_prt_scene.hpp; the physics in daylight/*.hpp; tone reproduction in render/tone.hpp.
+//
+// `--reference --paths N`: the same camera, scene, sky and sun traced per pixel by the brute-force path
+// tracer (dl::reference_illuminance; CPU, Embree, deterministic, no GL context) into the same EXR/PNG: a
+// pixel that sees a surface shows L = tau_view (rho E + tau_d E_behind)/pi, E the tracer's illuminance on
+// the side it sees (tau_d: translucent surfaces); a pixel that sees no surface shows the sky (with the
+// sun's disc) or the ground luminance x tau_view. Pane reflections are not traced: compare against a PRT
+// render with --no-pane-reflection where panes are in view. `--compare REF.exr`: the luminance error of
+// this render against such a reference over the pixels that see a surface (sky and window pixels
+// excluded), overall and per material.
 
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <iostream>
+#include <filesystem>
+#include <map>
+#include <span>
 #include <optional>
 #include <string>
 
@@ -13,7 +28,10 @@
 #include "apps/command.hpp"
 #include "apps/image_io.hpp"
 #include "apps/sky_options.hpp"
+#include "apps/progress.hpp"
 #include "daylight/error.hpp"
+#include "daylight/pipeline/study.hpp"
+#include "daylight/transfer/transfer.hpp"
 #include "daylight/sky.hpp"
 #include "daylight/version.hpp"
 #include "gl_prt_scene.hpp"
@@ -44,6 +62,10 @@ struct Options {
   int fc_bands = 0;
   bool no_sky = false;
   bool no_pane_reflection = false;
+  bool reference = false;
+  int paths = 256;
+  int reference_bounces = 8;
+  std::string compare, compare_png;
   bool quiet = false;
   std::string command_line;
 };
@@ -53,6 +75,238 @@ render::gl::SunShadow parse_shadow(const std::string& s) {
   if (s == "vertex") return render::gl::SunShadow::PerVertex;
   if (s == "off") return render::gl::SunShadow::Off;
   throw dl::InvalidArgument("--shadow = '" + s + "' is not one of map, vertex, off");
+}
+
+// Unit view directions of the pixel centres, row 0 at the top: the renderer's camera (look-at with its up
+// fallback, vertical fov, aspect width/height), written out independently of its matrices.
+std::vector<dl::Vec3> pixel_directions(const render::gl::Camera& c, int width, int height) {
+  const dl::Vec3 f = glm::normalize(c.target - c.position);
+  dl::Vec3 up = c.up;
+  if (glm::length(glm::cross(f, glm::normalize(up))) < 1e-6) up = std::abs(f.z) > 0.0 ? dl::Vec3{0, 1, 0} : dl::Vec3{0, 0, 1};
+  const dl::Vec3 right = glm::normalize(glm::cross(f, up)), cam_up = glm::cross(right, f);
+  const double t = std::tan(0.5 * c.vertical_fov_rad), aspect = static_cast<double>(width) / height;
+  std::vector<dl::Vec3> d(static_cast<std::size_t>(width) * static_cast<std::size_t>(height));
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      const double nx = 2.0 * (x + 0.5) / width - 1.0, ny = 1.0 - 2.0 * (y + 0.5) / height;
+      d[static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)] =
+          glm::normalize(f + (nx * t * aspect) * right + (ny * t) * cam_up);
+    }
+  return d;
+}
+
+// The camera of --camera-position/--camera-target/--fov, or the default view framing `positions`
+// (x, y, z per vertex): the same for the PRT render and the reference.
+render::gl::Camera resolve_camera(const Options& o, std::span<const float> positions) {
+  render::gl::Camera camera;
+  if (o.camera_position.empty())
+    return render::gl::frame_bounds(render::gl::focus_bounds_of(positions), static_cast<double>(o.width) / o.height,
+                                    dl::deg_to_rad(o.fov_deg));
+  camera.position = apps::glprt::parse_vec3(o.camera_position, "--camera-position");
+  camera.target = apps::glprt::parse_vec3(o.camera_target, "--camera-target");
+  if (glm::length(camera.target - camera.position) <= 0.0)
+    throw dl::InvalidArgument("--camera-target must differ from --camera-position");
+  camera.vertical_fov_rad = dl::deg_to_rad(o.fov_deg);
+  return camera;
+}
+
+struct ReferenceImage {
+  render::ImageF luminance;
+  double mean_relative_se = 0.0;  // of the surface pixels' L: the tracer's own noise
+  std::size_t surface_pixels = 0;
+  double wall_s = 0.0;
+};
+
+ReferenceImage reference_image(const dl::SceneGeometry& geometry, const dl::Sky& sky, const render::gl::Camera& camera,
+                               int width, int height, bool draw_sky, int paths, int bounces, int threads, bool quiet) {
+  const dl::RayScene scene(geometry);
+  const auto dirs = pixel_directions(camera, width, height);
+  const auto hits = dl::trace_view_rays(scene, std::vector<dl::Vec3>(dirs.size(), camera.position), dirs, threads);
+  const double eps = scene.ray_epsilon_m();
+  // The surface points: the side each pixel sees and, for translucent surfaces, the side behind it.
+  constexpr std::size_t kNone = SIZE_MAX;
+  std::vector<dl::SamplePoint> pts;
+  std::vector<std::size_t> front(hits.size(), kNone), behind(hits.size(), kNone);
+  for (std::size_t k = 0; k < hits.size(); ++k) {
+    const dl::ViewHit& h = hits[k];
+    if (h.triangle < 0) continue;
+    const auto t = static_cast<std::size_t>(h.triangle);
+    if (geometry.triangle_reflectance[t] > 0.0) {
+      front[k] = pts.size();
+      pts.push_back({h.position + eps * h.normal, h.normal});
+    }
+    if (geometry.diffuse_transmittance(t) > 0.0) {
+      behind[k] = pts.size();
+      pts.push_back({h.position - eps * h.normal, -h.normal});
+    }
+  }
+  dl::ReferenceSettings rs;
+  rs.paths = paths;
+  rs.bounces = bounces;
+  rs.threads = threads;
+  apps::ProgressBar bar("reference image", quiet);
+  const dl::ReferenceResult ref =
+      dl::reference_illuminance(scene, pts, dl::reference_sky(sky), rs, [&](double f) { return bar.update(f); });
+  bar.finish();
+  ReferenceImage out{render::ImageF(width, height, 0.0f), 0.0, 0, ref.wall_s};
+  const double cos_r = std::cos(sky.sun_angular_radius_rad());
+  double se_sum = 0.0;
+  for (std::size_t k = 0; k < hits.size(); ++k) {
+    const dl::ViewHit& h = hits[k];
+    double L = 0.0;
+    if (h.triangle >= 0) {
+      const auto t = static_cast<std::size_t>(h.triangle);
+      double E = 0.0, se = 0.0;  // ρ E_this + τ_d E_behind and its standard error (bounded by the sum)
+      for (const auto& [slot, f] : {std::pair{front[k], geometry.triangle_reflectance[t]},
+                                    std::pair{behind[k], geometry.diffuse_transmittance(t)}}) {
+        if (slot == kNone) continue;
+        E += f * ref.parts[slot].total_lx();
+        se += f * ref.standard_error_lx[slot];
+      }
+      L = h.pane_transmittance * E / dl::kPi;
+      if (E > 0.0) {
+        se_sum += se / E;
+        ++out.surface_pixels;
+      }
+    } else if (draw_sky) {
+      const dl::Vec3& d = dirs[k];
+      L = sky.luminance_cd_m2(d);
+      if (sky.has_sun() && glm::dot(d, sky.sun_direction()) >= cos_r) L += sky.sun_disc_luminance_cd_m2();
+      L *= h.pane_transmittance;
+    }
+    out.luminance.at(static_cast<int>(k % static_cast<std::size_t>(width)), static_cast<int>(k / static_cast<std::size_t>(width))) =
+        static_cast<float>(L);
+  }
+  out.mean_relative_se = out.surface_pixels ? se_sum / static_cast<double>(out.surface_pixels) : 0.0;
+  return out;
+}
+
+// `--compare REF.exr`: relative luminance error e = L/L_ref − 1 over the pixels that see a surface with
+// L_ref > 0 (sky and window pixels excluded), overall and per material; pixels above 1.5 × the reference
+// counted; optionally a false-colour map of L/L_ref (0.5 … 1.5; excluded pixels grey).
+void compare_to_reference(const render::ImageF& L, const std::string& ref_path, const apps::Mesh& mesh,
+                          const render::gl::Camera& camera, const std::string& png, int threads) {
+  const apps::ExrImage ref = apps::read_exr(ref_path);
+  if (!ref.Y) throw dl::InvalidArgument("--compare " + ref_path + ": no Y (luminance) channel");
+  if (ref.width != L.width() || ref.height != L.height())
+    throw dl::InvalidArgument("--compare " + ref_path + ": " + std::to_string(ref.width) + " x " +
+                              std::to_string(ref.height) + " px, this render is " + std::to_string(L.width()) + " x " +
+                              std::to_string(L.height()) + " (give the same --width/--height and camera)");
+  const dl::SceneGeometry g = mesh.geometry();
+  const dl::RayScene scene(g);
+  const auto dirs = pixel_directions(camera, L.width(), L.height());
+  const auto hits = dl::trace_view_rays(scene, std::vector<dl::Vec3>(dirs.size(), camera.position), dirs, threads);
+  struct Acc {
+    std::size_t n = 0, above = 0;
+    double sum = 0.0, sum_abs = 0.0, sum_sq = 0.0, max_ratio = 0.0;
+  };
+  std::map<std::string, Acc> by_material;
+  Acc all;
+  render::ImageF ratio(L.width(), L.height(), -1.0f);  // below the scale: the no-data grey
+  for (std::size_t k = 0; k < hits.size(); ++k) {
+    const int x = static_cast<int>(k % static_cast<std::size_t>(L.width()));
+    const int y = static_cast<int>(k / static_cast<std::size_t>(L.width()));
+    const double r = ref.Y->at(x, y), v = L.at(x, y);
+    if (hits[k].triangle < 0 || !(r > 0.0)) continue;
+    const auto t = static_cast<std::size_t>(hits[k].triangle);
+    const int m = t < mesh.triangle_material.size() ? mesh.triangle_material[t] : -1;
+    const std::string name =
+        m >= 0 && static_cast<std::size_t>(m) < mesh.materials.size() ? mesh.materials[static_cast<std::size_t>(m)].name : "(none)";
+    const double e = v / r - 1.0;
+    ratio.at(x, y) = static_cast<float>(v / r);
+    for (Acc* a : {&all, &by_material[name]}) {
+      ++a->n;
+      a->sum += e;
+      a->sum_abs += std::abs(e);
+      a->sum_sq += e * e;
+      a->max_ratio = std::max(a->max_ratio, v / r);
+      a->above += v > 1.5 * r ? 1 : 0;
+    }
+  }
+  if (all.n == 0) throw dl::InvalidArgument("--compare " + ref_path + ": no pixel sees a surface lit in the reference");
+  auto row = [](const std::string& what, const Acc& a) {
+    const double n = static_cast<double>(a.n);
+    std::printf("| %s | %zu | %+.2f | %.2f | %.2f | %.2f | %zu |\n", what.c_str(), a.n, 100.0 * a.sum / n,
+                100.0 * a.sum_abs / n, 100.0 * std::sqrt(a.sum_sq / n), a.max_ratio, a.above);
+  };
+  const auto se = ref.attributes.find("daylight.reference_mean_relative_se");
+  std::printf("compare %s (reference mean relative SE per pixel: %s)\n", ref_path.c_str(),
+              se == ref.attributes.end() ? "not recorded" : se->second.c_str());
+  std::printf("| surface | pixels | bias [%%] | mean abs. [%%] | RMS [%%] | max L/L_ref | pixels > 1.5 x ref |\n"
+              "|---|---:|---:|---:|---:|---:|---:|\n");
+  row("all", all);
+  for (const auto& [name, a] : by_material) row(name, a);
+  std::fflush(stdout);
+  if (!png.empty()) {
+    render::FalseColourSpec fc;
+    fc.quantity = render::PhotometricQuantity::Luminance;
+    fc.scale = render::FalseColourScale::Linear;
+    fc.min_value = 0.5;
+    fc.max_value = 1.5;
+    fc.bands = 10;
+    fc.title = "L / L_ref";
+    render::validate(fc);
+    apps::write_png(png, render::with_legend(render::false_colour_image(ratio, fc), fc));
+  }
+}
+
+int run_reference(const Options& o, const dl::Sky& sky, const apps::ResolvedSun& sun) {
+  const apps::Mesh mesh = o.scene.load();
+  const dl::SceneGeometry geometry = mesh.geometry();
+  if (geometry.triangles.empty()) throw dl::InvalidArgument(o.scene.scene + ": the scene has no triangles");
+  std::vector<float> positions;
+  positions.reserve(3 * geometry.positions.size());
+  for (const auto& p : geometry.positions)
+    for (int a = 0; a < 3; ++a) positions.push_back(static_cast<float>(p[a]));
+  const render::gl::Camera camera = resolve_camera(o, positions);
+  const ReferenceImage ref = reference_image(geometry, sky, camera, o.width, o.height, !o.no_sky, o.paths,
+                                             o.reference_bounces, o.scene.threads, o.quiet);
+  render::ImageRgbF rgb(o.width, o.height);
+  for (int y = 0; y < o.height; ++y)
+    for (int x = 0; x < o.width; ++x) {
+      const float v = ref.luminance.at(x, y);
+      rgb.at(x, y) = render::Rgb{v, v, v};  // grey materials: linear RGB = Y
+    }
+  apps::RenderMetadata meta;
+  meta.sun_altitude_deg = dl::rad_to_deg(sun.angles.altitude_rad);
+  meta.sun_azimuth_deg = dl::rad_to_deg(sun.angles.azimuth_rad);
+  meta.sky_model = sky.model_name();
+  meta.zenith_luminance_cd_m2 = sky.zenith_luminance_cd_m2();
+  meta.quantity = "luminance";
+  meta.command_line = o.command_line;
+  apps::ImageAttributes attributes = meta.to_attributes();
+  attributes["daylight.renderer"] = "reference: brute-force path tracer per pixel (dl::reference_illuminance), " +
+                                    std::to_string(o.paths) + " paths x " + std::to_string(o.reference_bounces) +
+                                    " reflections per surface pixel";
+  attributes["daylight.reference_mean_relative_se"] = std::to_string(ref.mean_relative_se);
+  if (!o.exr.empty()) apps::write_exr(o.exr, &ref.luminance, &rgb, attributes);
+  if (!o.png.empty()) {
+    render::Image8 image;
+    if (o.false_colour) {
+      render::FalseColourSpec fc;
+      fc.quantity = render::PhotometricQuantity::Luminance;
+      fc.scale = render::parse_false_colour_scale(o.fc_scale);
+      const render::LuminanceStats stats = render::compute_luminance_stats(ref.luminance);
+      fc.max_value = o.fc_max > 0.0 ? o.fc_max : std::max(stats.max_cd_m2, 1e-3);
+      fc.min_value = o.fc_min > 0.0 ? o.fc_min : (fc.scale == render::FalseColourScale::Log ? fc.max_value * 1e-3 : 0.0);
+      fc.bands = o.fc_bands;
+      render::validate(fc);
+      image = render::with_legend(render::false_colour_image(ref.luminance, fc), fc);
+    } else {
+      render::ToneSettings ts;
+      ts.op = render::parse_tone_operator(o.tone);
+      ts.ev100 = o.ev100;
+      ts.display_max_cd_m2 = o.display_max_cd_m2;
+      image = render::tone_map_image(render::resolve_tone_curve(ts, render::compute_luminance_stats(rgb)), rgb);
+    }
+    apps::write_png(o.png, image);
+  }
+  std::cout << "reference_paths " << o.paths << "\n"
+            << "reference_surface_pixels " << ref.surface_pixels << "\n"
+            << "reference_mean_relative_se " << ref.mean_relative_se << "\n"
+            << "reference_wall_s " << ref.wall_s << "\n"
+            << "max_luminance_cd_m2 " << render::compute_luminance_stats(ref.luminance).max_cd_m2 << "\n";
+  return 0;
 }
 
 int run(Options& o) {
@@ -71,6 +325,13 @@ int run(Options& o) {
   const apps::ResolvedSun sun = apps::resolve_sun(o.sun);
   const dl::Sky sky(spec, sun.angles, sun.earth_sun_distance_au, sun.angular_radius_rad);
   o.scene.validate();
+  dl::require_in_range("--paths", o.paths, 1, 100'000'000);
+  dl::require_in_range("--reference-bounces", o.reference_bounces, 0, 1000);
+  if (o.reference && !o.compare.empty()) throw dl::InvalidArgument("--compare compares a PRT render: drop --reference");
+  if (o.compare.empty() && !o.compare_png.empty()) throw dl::InvalidArgument("--compare-png needs --compare REF.exr");
+  if (!o.compare.empty() && !std::filesystem::exists(o.compare))
+    throw dl::InvalidArgument("--compare " + o.compare + ": no such file");
+  if (o.reference) return run_reference(o, sky, sun);
 
   // The GL context first: fail fast (and clearly) where there is none, before minutes of precomputation.
   render::gl::set_malloc_tunables_for_llvmpipe();
@@ -94,17 +355,7 @@ int run(Options& o) {
   settings.draw_sky = !o.no_sky;
   settings.pane_reflection = !o.no_pane_reflection;
   renderer.set_settings(settings);
-  render::gl::Camera camera;
-  if (!o.camera_position.empty()) {
-    camera.position = apps::glprt::parse_vec3(o.camera_position, "--camera-position");
-    camera.target = apps::glprt::parse_vec3(o.camera_target, "--camera-target");
-    if (glm::length(camera.target - camera.position) <= 0.0)
-      throw dl::InvalidArgument("--camera-target must differ from --camera-position");
-    camera.vertical_fov_rad = dl::deg_to_rad(o.fov_deg);
-  } else {
-    camera = render::gl::frame_bounds(render::gl::focus_bounds_of(scene.positions), static_cast<double>(o.width) / o.height,
-                                      dl::deg_to_rad(o.fov_deg));
-  }
+  const render::gl::Camera camera = resolve_camera(o, scene.positions);
   renderer.render(camera);
   const render::ImageRgbF rgb = renderer.read_rgb();
   const render::ImageF luminance = renderer.read_luminance();
@@ -164,6 +415,7 @@ int run(Options& o) {
     apps::write_png(o.png, image);
     if (!o.quiet) std::cerr << "daylight render: wrote " << o.png << "\n";
   }
+  if (!o.compare.empty()) compare_to_reference(luminance, o.compare, o.scene.load(), camera, o.compare_png, o.scene.threads);
   std::cout << "sun_altitude_deg " << dl::rad_to_deg(sun.angles.altitude_rad) << "\n"
             << "sun_azimuth_deg " << dl::rad_to_deg(sun.angles.azimuth_rad) << "\n"
             << "sky " << sky.model_name() << "\n"
@@ -201,6 +453,16 @@ apps::CommandRun setup_render(CLI::App& app) {
   app.add_flag("--no-sky", o->no_sky, "Black background instead of the sky (the lighting is unchanged)");
   app.add_flag("--no-pane-reflection", o->no_pane_reflection,
                "Glass panes show only what lies behind them (× τ(θ)), not R(θ) × the sky in the mirror direction");
+  app.add_flag("--reference", o->reference,
+               "Trace the image per pixel with the brute-force path tracer (CPU, no GL; --paths per surface pixel) "
+               "instead of the PRT renderer, into the same --exr/--png");
+  app.add_option("--paths", o->paths, "Reference paths per surface pixel [1, 1e8]")->capture_default_str();
+  app.add_option("--reference-bounces", o->reference_bounces, "Reflections per reference path [0, 1000]")
+      ->capture_default_str();
+  app.add_option("--compare", o->compare,
+                 "Print the luminance error of this PRT render against a --reference EXR of the same camera and size "
+                 "(bias, mean and RMS relative error over the surface pixels, overall and per material)");
+  app.add_option("--compare-png", o->compare_png, "With --compare: write a false-colour map of L / L_ref");
   app.add_flag("--quiet", o->quiet, "No progress messages on stderr");
   o->sky.add_to(app, "cie:12");
   o->sun.add_to(app);

@@ -10,9 +10,11 @@
 //   4. the sun's interreflection: sky patches (default) versus the per-hour gather (the study's method)
 //      versus none — time and the difference of the hourly values;
 //   5. with --reference PATHS: hourly illuminance against the brute-force path tracer under the same Perez
-//      skies at a stratified sample of hours (overcast, clear, low sun; 18 each), per stratum.
+//      skies at a stratified sample of hours (overcast, clear, low sun; 18 each), per stratum;
+//   6. LM-83 blinds on the corner room (two windows): no blinds, one group of all openings, two aperture
+//      groups (each closed state a second transfer) — CPU, closed hours per group, sDA with blinds.
 //
-// Usage: bench_annual_bench [--quick] [--runs N] [--office DIR] [--reference PATHS] [--sections 1,2,3,4,5]
+// Usage: bench_annual_bench [--quick] [--runs N] [--office DIR] [--reference PATHS] [--sections 1,2,3,4,5,6]
 //                           [--bounce-sky-patches MF]   (the interreflected light's sky patches, default 1)
 
 #include <time.h>
@@ -145,6 +147,37 @@ void section_scaling(const apps::WeatherData& w, const std::vector<Scene>& scene
                   1e9 * median(po) / (static_cast<double>(r.daylit_hours) * static_cast<double>(s.points.size())),
                   median(wa));
     }
+}
+
+void section_blinds(const apps::WeatherData& w, int runs) {
+  std::printf("\n## 6. LM-83 blinds: one group of all openings versus aperture groups (corner room)\n\n");
+  const Scene corner = load("corner room", kRefs + "/scenes/corner_room_two_windows.obj", kRefs + "/scenes/sidelit_room_sensors.csv");
+  std::printf("%zu sensors, full year, closed blinds pass 20 %% (a neutral filter), default LM-83 rule. CPU median of "
+              "%d run(s); blinds CPU = decisions (sun split by group) + the closed states' transfers.\n\n",
+              corner.points.size(), runs);
+  std::printf("| blinds | total CPU [s] | of it: blinds [s] | occupied hours closed (per group) | sDA300/50 [%%] | "
+              "with blinds [%%] |\n|---|---:|---:|---|---:|---:|\n");
+  for (int mode = 0; mode < 3; ++mode) {
+    std::vector<double> cpu, bl;
+    AnnualResult r;
+    for (int k = 0; k < runs; ++k) {
+      AnnualInput in = year_input(w, corner);
+      if (mode == 1) in.annual.blinds_transmittance = 0.2;
+      if (mode == 2) in.annual.aperture_groups = {{"glass_south", {0}, 0.2}, {"glass_east", {1}, 0.2}};
+      const double c0 = cpu_s();
+      r = run_annual(in);
+      cpu.push_back(cpu_s() - c0);
+      bl.push_back(r.timings.blinds_cpu_s);
+    }
+    std::string closed = std::to_string(r.area_metrics.blinds_closed_hours);
+    if (mode == 2)
+      closed += " (south " + std::to_string(r.area_metrics.group_closed_hours[0]) + ", east " +
+                std::to_string(r.area_metrics.group_closed_hours[1]) + ")";
+    std::printf("| %s | %.2f | %.2f | %s | %.1f | %s |\n",
+                mode == 0 ? "none" : mode == 1 ? "one group (all openings)" : "two aperture groups", median(cpu),
+                median(bl), mode == 0 ? "—" : closed.c_str(), r.area_metrics.sda_pct,
+                r.area_metrics.sda_blinds_pct ? std::to_string(*r.area_metrics.sda_blinds_pct).substr(0, 5).c_str() : "—");
+  }
 }
 
 // Direction of the sun at declination δ and hour angle H (geocentric, no refraction) for latitude φ.
@@ -368,7 +401,7 @@ int main(int argc, char** argv) {
   bool quick = false;
   int runs = 3, paths = 0;
   std::string office;
-  std::set<int> sections{1, 2, 3, 4, 5};
+  std::set<int> sections{1, 2, 3, 4, 5, 6};
   for (int k = 1; k < argc; ++k) {
     const std::string a = argv[k];
     if (a == "--quick") quick = true;
@@ -403,5 +436,6 @@ int main(int argc, char** argv) {
   if (sections.count(3)) section_sun_table(w, room);
   if (sections.count(4)) section_sun_bounce(w, room);
   if (sections.count(5) && paths > 0) section_reference(w, room, paths);
+  if (sections.count(6)) section_blinds(w, runs);
   return 0;
 }

@@ -132,6 +132,56 @@ TEST(RenderCli, GlazedWindowShowsTheSkyAttenuatedByThePane) {
   EXPECT_EQ(img.attributes.at("daylight.back_sides"), "traced");
 }
 
+// `--reference`: the brute-force tracer per pixel (no GL context needed). The open ground far from the cube
+// reads ρ/π·(Dv + E_vn sin h) (4096 cosine-sampled sky paths per pixel: within 4 standard errors, ≤ 3 %);
+// the EXR records the tracer's own noise. `--compare` of the PRT render against it reports the error table,
+// small on this open ground (SH truncation ~1 %), and writes the L/L_ref map.
+TEST(RenderCli, ReferenceImageReadsTheAnalyticOpenGroundAndComparesThePrtRender) {
+  const fs::path dir = temp_dir() / "reference";
+  fs::create_directories(dir);
+  const std::string view = "render " + kScene + " --up z --sun-altitude 35 --sun-azimuth 160 --sky cie:12 "
+                           "--zenith-luminance 4000 --sun-illuminance 70000 --camera-position 40,-30.01,6 "
+                           "--camera-target 40,-30,0 --fov 10 --width 32 --height 32 --quiet ";
+  const fs::path ref = dir / "ref.exr";
+  const Result rr = run(view + "--reference --paths 4096 --reference-bounces 0 --exr " + ref.string() + " --png " +
+                        (dir / "ref.png").string());
+  ASSERT_EQ(rr.status, 0) << rr.err;
+  EXPECT_NE(rr.out.find("reference_surface_pixels 1024"), std::string::npos) << rr.out;
+  const dl::Sky sky = cie12_sky(4000.0, 35.0, 160.0, 70000.0);
+  const double expected = 0.2 / dl::kPi * (sky.horizontal_sky_illuminance_lx() + sky.horizontal_sun_illuminance_lx());
+  const apps::ExrImage img = apps::read_exr(ref);
+  ASSERT_TRUE(img.Y.has_value());
+  const double se = std::stod(img.attributes.at("daylight.reference_mean_relative_se"));
+  EXPECT_GT(se, 0.0);
+  EXPECT_LT(se, 0.01);
+  EXPECT_NEAR(img.Y->at(16, 16), expected, std::min(0.03, 4.0 * se) * expected);
+  EXPECT_TRUE(fs::exists(dir / "ref.png"));
+
+  const Result r = run(view + "--rays 64 --bounces 0 --sun-bounce-rays 0 --exr " + (dir / "prt.exr").string() +
+                       " --compare " + ref.string() + " --compare-png " + (dir / "error.png").string());
+  SKIP_WITHOUT_GL(r);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto at = r.out.find("| all | 1024 | ");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  // | all | pixels | bias | mean abs | RMS | max ratio | above 1.5 |
+  std::istringstream row(r.out.substr(at + 14));
+  double bias = 0.0, mean_abs = 0.0;
+  char bar = 0;
+  row >> bias >> bar >> mean_abs;
+  EXPECT_LT(std::abs(bias), 3.0) << r.out;
+  EXPECT_LT(mean_abs, 3.0) << r.out;
+  EXPECT_NE(r.out.find("| ground |"), std::string::npos) << r.out;  // per material
+  EXPECT_TRUE(fs::exists(dir / "error.png"));
+  const Result bad = run(view + "--exr " + (dir / "x.exr").string() + " --compare " + (dir / "missing.exr").string());
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("missing.exr"), std::string::npos) << bad.err;
+  const Result size = run("render " + kScene + " --up z --sun-altitude 35 --sun-azimuth 160 --camera-position 40,-30.01,6 "
+                          "--camera-target 40,-30,0 --width 48 --height 32 --quiet --rays 16 --bounces 0 --exr " +
+                          (dir / "y.exr").string() + " --compare " + ref.string());
+  EXPECT_EQ(size.status, 2);
+  EXPECT_NE(size.err.find("32 x 32"), std::string::npos) << size.err;
+}
+
 TEST(RenderCli, BadInputExitsTwoNamingTheOption) {
   Result r = run("render " + kScene + " --sun-altitude 40 --sun-azimuth 200 --width 5 --exr /tmp/x.exr");
   EXPECT_EQ(r.status, 2);
@@ -142,6 +192,12 @@ TEST(RenderCli, BadInputExitsTwoNamingTheOption) {
   r = run("render " + kScene + " --sun-altitude 40 --sun-azimuth 200 --shadow maybe --png /tmp/x.png");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("--shadow"), std::string::npos) << r.err;
+  r = run("render " + kScene + " --sun-altitude 40 --sun-azimuth 200 --compare-png /tmp/e.png --png /tmp/x.png");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--compare-png"), std::string::npos) << r.err;
+  r = run("render " + kScene + " --sun-altitude 40 --sun-azimuth 200 --reference --paths 0 --png /tmp/x.png");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--paths"), std::string::npos) << r.err;
   r = run("render " + kScene + " --sun-altitude 40 --sun-azimuth 200 --camera-position 1,2 --camera-target 0,0,0 --png /tmp/x.png");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("--camera-position"), std::string::npos) << r.err;

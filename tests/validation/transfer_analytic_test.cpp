@@ -431,6 +431,37 @@ TEST(TransferGlazing, SunThroughEachApertureGroupIsItsPanesShare) {
                dl::InvalidArgument);
 }
 
+TEST(TransferGlazing, ViewRaysFindTheFirstOpaqueHitAndThePanesBeforeIt) {
+  // A neutral pane (τ 0.6) at z = 2 over a floor at z = 0 (counter-clockwise: normal +z): a ray down from
+  // z = 5 crosses the pane and meets the floor's front at 5 m; a ray up from below meets its back (the
+  // normal returned faces the ray); a ray up from above the pane leaves through it (τ 0.6, no triangle);
+  // a zero direction is refused.
+  dl::SceneGeometry g;
+  add_quad(g, {-5, -5, 0}, {5, -5, 0}, {5, 5, 0}, {-5, 5, 0}, 0.4);
+  const std::size_t first = g.triangles.size();
+  add_quad(g, {-5, -5, 2}, {5, -5, 2}, {5, 5, 2}, {-5, 5, 2}, 0.0);
+  glaze(g, first, {dl::GlazingModel::Neutral, 0.6, 1.52});
+  const dl::RayScene scene(g);
+  const std::vector<Vec3> o{{0.5, 0.5, 5}, {0.5, 0.5, -1}, {0.5, 0.5, 1}};
+  const std::vector<Vec3> d{{0, 0, -2}, {0, 0, 1}, {0, 0, 1}};
+  const auto h = dl::trace_view_rays(scene, o, d);
+  ASSERT_EQ(h.size(), 3u);
+  EXPECT_GE(h[0].triangle, 0);
+  EXPECT_LT(h[0].triangle, 2);
+  EXPECT_FALSE(h[0].back_face);
+  EXPECT_NEAR(h[0].distance_m, 5.0, 1e-5);
+  EXPECT_NEAR(h[0].position.z, 0.0, 1e-12);
+  EXPECT_EQ(h[0].normal, (Vec3{0, 0, 1}));
+  EXPECT_NEAR(h[0].pane_transmittance, 0.6, 1e-12);
+  EXPECT_TRUE(h[1].back_face);
+  EXPECT_EQ(h[1].normal, (Vec3{0, 0, -1}));
+  EXPECT_NEAR(h[1].pane_transmittance, 1.0, 1e-12);  // stops at the floor, below the pane
+  EXPECT_EQ(h[2].triangle, -1);
+  EXPECT_NEAR(h[2].pane_transmittance, 0.6, 1e-12);
+  EXPECT_THROW(dl::trace_view_rays(scene, o, std::vector<Vec3>{{0, 0, 0}, {0, 0, 1}, {0, 0, 1}}), dl::InvalidArgument);
+  EXPECT_THROW(dl::trace_view_rays(scene, o, std::vector<Vec3>{{0, 0, 1}}), dl::InvalidArgument);
+}
+
 TEST(TransferGlazing, UniformSkyThroughAHorizontalPaneIsItsDiffuseTransmittance) {
   // A point under a 2 km pane 1 m up, uniform sky: E = π L τ_d, τ_d = 2∫τ(c)c dc (the sliver beyond
   // 89.94° passes < 1e-7). Every estimator: the SH ray set, the sky-patch quadrature, the path tracer.

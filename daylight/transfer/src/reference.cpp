@@ -174,4 +174,50 @@ std::vector<double> reference_exitant_luminance(const RayScene& scene, std::span
   return L;
 }
 
+std::vector<ViewHit> trace_view_rays(const RayScene& scene, std::span<const Vec3> origins,
+                                     std::span<const Vec3> directions, int threads) {
+  if (origins.size() != directions.size())
+    throw InvalidArgument("trace_view_rays: " + std::to_string(origins.size()) + " origins for " +
+                          std::to_string(directions.size()) + " directions");
+  for (std::size_t k = 0; k < origins.size(); ++k) {
+    const double len = glm::length(directions[k]);
+    if (!(len > 0.0) || !std::isfinite(len) || !std::isfinite(origins[k].x + origins[k].y + origins[k].z))
+      throw InvalidArgument("trace_view_rays: ray " + std::to_string(k) + " has a non-finite origin or a zero direction");
+  }
+  std::vector<ViewHit> out(origins.size());
+  const RayScene::Impl& impl = scene.impl();
+  if (!impl.scene) return out;
+  const auto& g = impl.geometry;
+  tbb::task_arena arena(resolve_threads(threads));
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, origins.size(), 256), [&](const tbb::blocked_range<std::size_t>& r) {
+      RTCIntersectContext ctx;
+      rtcInitIntersectContext(&ctx);
+      for (std::size_t k = r.begin(); k != r.end(); ++k) {
+        const Vec3 d = glm::normalize(directions[k]);
+        ViewHit& h = out[k];
+        RTCRayHit rh;
+        set_ray(rh.ray, origins[k], d);
+        rh.ray.tnear = 0.0f;
+        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+        rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
+        rtcIntersect1(impl.scene, &ctx, &rh);
+        const bool hit = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+        if (impl.glass) h.pane_transmittance = impl.pane_transmittance(rh.ray);  // up to the hit, or all the way
+        if (!hit) continue;
+        const std::uint32_t tri = impl.triangle_of(rh.hit.primID);
+        const auto& t = g.triangles[tri];
+        const double u = rh.hit.u, v = rh.hit.v;
+        h.triangle = static_cast<std::int64_t>(tri);
+        h.distance_m = static_cast<double>(rh.ray.tfar);
+        h.position = (1.0 - u - v) * g.positions[t[0]] + u * g.positions[t[1]] + v * g.positions[t[2]];
+        const Vec3 fn = impl.face_normal[tri];
+        h.back_face = glm::dot(fn, d) > 0.0;
+        h.normal = h.back_face ? -fn : fn;
+      }
+    });
+  });
+  return out;
+}
+
 }  // namespace dl

@@ -432,6 +432,21 @@ std::vector<double> reference_exitant_luminance(const RayScene& scene, std::span
                                                 const ReferenceSettings& settings,
                                                 const ProgressCallback& progress = {});
 
+/// What a view ray (a camera's pixel) sees: the first opaque triangle, or nothing.
+struct ViewHit {
+  std::int64_t triangle = -1;        ///< −1: no opaque triangle (the ray leaves the scene)
+  bool back_face = false;            ///< arrived on the side opposite the face normal (counter-clockwise)
+  double distance_m = 0.0;           ///< along the unit direction
+  Vec3 position{0.0};                ///< [m]
+  Vec3 normal{0.0, 0.0, 1.0};        ///< unit face normal of the side the ray arrives at
+  double pane_transmittance = 1.0;   ///< τ(θ) product of the panes before the hit (or along the whole ray)
+};
+/// First hits of rays from origins[k] along directions[k] (any length > 0): closest opaque triangle
+/// (tnear 0: the caller offsets an origin on a surface), τ of the panes on the way. For reference images.
+/// InvalidArgument for a size mismatch, a non-finite origin or a zero direction.
+std::vector<ViewHit> trace_view_rays(const RayScene& scene, std::span<const Vec3> origins,
+                                     std::span<const Vec3> directions, int threads = 0);
+
 // ---- Helpers shared with tests and benchmarks -------------------------------------------------------
 
 /// The N cosine-distributed unit directions about n that compute_transfer uses for a point: shift
