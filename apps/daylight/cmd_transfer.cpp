@@ -154,8 +154,10 @@ int run(Options o) {
   o.frame.print_summary(mesh, report, o.quiet);  // after every input is read: bad input gives one line
   const std::size_t begin = sensors.size() * shard_index / shard_count;
   const std::size_t end = sensors.size() * (shard_index + 1) / shard_count;
-  std::vector<dl::SamplePoint> points;
-  for (std::size_t i = begin; i < end; ++i) points.push_back({sensors[i].position, sensors[i].normal});
+  std::vector<dl::SamplePoint> all_points;
+  for (const apps::Sensor& s : sensors) all_points.push_back({s.position, s.normal});
+  const std::vector<dl::SamplePoint> points(all_points.begin() + static_cast<std::ptrdiff_t>(begin),
+                                            all_points.begin() + static_cast<std::ptrdiff_t>(end));
   const dl::SceneGeometry geometry = mesh.geometry();
   std::ostringstream header;
   header << "# daylight " << DAYLIGHT_VERSION << " transfer " << o.frame.scene << " (" << mesh.triangles.size() << " triangles, "
@@ -225,7 +227,9 @@ int run(Options o) {
   dl::SensorTransferSettings ts = settings.transfer_settings(patches);
   ts.point_index_offset = begin;
   ts.vertex_output = o.vertices;
-  // Every shard refines the bounce mesh around all the sensors (the same mesh: bit-identical merges).
+  // Every shard refines the bounce mesh around all the sensors and computes the vertex sides that all the
+  // sensors' gathers activate (the same mesh and sides as the whole: bit-identical merges).
+  if (shard_count > 1) ts.activation_sensors = all_points;
   ts.focus_lo = dl::Vec3(std::numeric_limits<double>::infinity());
   ts.focus_hi = -ts.focus_lo;
   for (const apps::Sensor& s : sensors) {

@@ -62,6 +62,11 @@ TEST(StudyCli, ReadmeMainJobRunsTheBundledExample) {
   EXPECT_LE(summary["daylight_factor"]["min"].get<double>(), summary["daylight_factor"]["median"].get<double>());
   EXPECT_EQ(summary["en17037"]["levels"].size(), 3u);
   EXPECT_TRUE(summary["timings"].contains("study_cpu_s"));
+  // The bounce pass reports the vertex sides it computed and those it left out below the side importance.
+  const auto& bounce = summary["transfer_stats"]["bounce"];
+  EXPECT_GT(bounce["vertex_sides"].get<std::size_t>(), 0u);
+  EXPECT_TRUE(bounce.contains("vertex_sides_below_importance"));
+  EXPECT_LE(bounce["dropped_side_importance"].get<double>(), summary["settings"]["side_importance"].get<double>());
 
   const auto csv = read_sensors_output(out / "sensors.csv");
   EXPECT_EQ(csv.rows.size(), 96u * 9u);
@@ -122,6 +127,7 @@ TEST(StudyCli, BadInputFailsWithOneLineAndWritesNothing) {
       {"--lat 51 --lon 0 --time 2026-13-20T12:00:00Z", "2026-13-20"},
       {"--lat 51 --lon 0 --time 2026-03-20T12:00:00Z --sky cie:16", "cie:16"},
       {"--lat 51 --lon 0 --time 2026-03-20T12:00:00Z --bands 0", "--bands"},
+      {"--lat 51 --lon 0 --time 2026-03-20T12:00:00Z --side-importance 2", "--side-importance"},
       {"--lat 51 --lon 0", "time"},
   };
   for (const auto& c : cases) {

@@ -69,7 +69,7 @@ TEST(TransferCli, HelpShowsUnitsAndRanges) {
   const auto r = run("transfer --help");
   EXPECT_EQ(r.status, 0);
   for (const char* s : {"--bands", "[1, 16]", "--rays", "--bounces", "--max-edge", ", m", "--shard", "--reference", "--paths",
-                        "--sky", "merge"})
+                        "--sky", "merge", "--side-importance"})
     EXPECT_NE(r.out.find(s), std::string::npos) << s;
 }
 

@@ -208,6 +208,85 @@ TEST(Transfer, BouncesAddLightMonotonically) {
   }
 }
 
+// The small room beside an outward box on a ground: the outer faces of the walls, the box and the ground
+// are reached through the roof opening with little importance.
+dl::SceneGeometry room_with_neighbour() {
+  dl::SceneGeometry g;
+  add_open_box_inward(g, 3, 4, 2.5, 0.5);
+  add_quad(g, {0, 0, 2.5}, {0, 4, 2.5}, {2, 4, 2.5}, {2, 0, 2.5}, 0.7);
+  add_quad(g, {-10, -10, -0.01}, {13, -10, -0.01}, {13, 14, -0.01}, {-10, 14, -0.01}, 0.2);  // ground
+  add_box_outward(g, {5, 0, 0}, {7, 4, 6}, 0.4, false);
+  return dl::refine_geometry(g, 0.5);
+}
+
+std::vector<dl::SamplePoint> room_sensors() {
+  std::vector<dl::SamplePoint> pts;
+  for (int i = 0; i < 12; ++i) pts.push_back({{0.3 + 0.2 * i, 0.4 + 0.27 * i, 0.8}, {0, 0, 1}});
+  return pts;
+}
+
+TEST(Transfer, SideImportanceBudgetLeavesOutOnlyWhatItMeasures) {
+  // A budget leaves out the least important vertex sides: fewer sides, less light at every sensor (the
+  // same rays; a left-out side counts as black), and the sensors' mean loss within the first-order
+  // figure Σ_left-out I(s) E_s ≤ dropped_importance × max E_s, with E_s/π ≤ 1 in a furnace of radiance 1
+  // (sky and ground; ρ < 1).
+  const dl::RayScene scene(room_with_neighbour());
+  const auto pts = room_sensors();
+  dl::TransferSettings s;
+  s.rays = 64;
+  s.sensor_rays = 512;
+  s.bounces = 4;
+  const auto all = dl::compute_transfer(scene, pts, s);
+  EXPECT_EQ(all.stats.sides_below_importance, 0u);
+  EXPECT_EQ(all.stats.dropped_importance, 0.0);
+  s.side_importance = 1e-3;
+  const auto some = dl::compute_transfer(scene, pts, s);
+  EXPECT_LT(some.stats.vertex_points, all.stats.vertex_points);
+  EXPECT_GT(some.stats.sides_below_importance, 0u);
+  EXPECT_GT(some.stats.dropped_importance, 0.0);
+  EXPECT_LE(some.stats.dropped_importance, s.side_importance);
+  // E/π under radiance 1 everywhere: 2√π T_0 + T_g.
+  auto e = [](const dl::TransferField& f, std::size_t p) { return 2.0 * std::sqrt(dl::kPi) * f.sky_row(p)[0] + f.ground[p]; };
+  double loss = 0.0;
+  for (std::size_t p = 0; p < pts.size(); ++p) {
+    EXPECT_LE(e(some.sensors, p), e(all.sensors, p) + kQuadratureTolerance) << p;
+    loss += (e(all.sensors, p) - e(some.sensors, p)) / static_cast<double>(pts.size());
+  }
+  EXPECT_GT(loss, 0.0);
+  EXPECT_LE(loss, some.stats.dropped_importance);
+  // Thread-independent.
+  s.threads = 1;
+  const auto one = dl::compute_transfer(scene, pts, s);
+  s.threads = 2;
+  const auto two = dl::compute_transfer(scene, pts, s);
+  EXPECT_EQ(one.sensors.sky, two.sensors.sky);
+  EXPECT_EQ(one.stats.vertex_points, two.stats.vertex_points);
+}
+
+TEST(Transfer, ActivationSensorsMakeAShardTheWholesPart) {
+  // A shard (sensors [4, 8) of 12) that activates the vertex sides from all the sensors computes the same
+  // sides and numbers as the whole for its sensors, bit for bit, also with a side importance budget.
+  const dl::RayScene scene(room_with_neighbour());
+  const auto all = room_sensors();
+  dl::TransferSettings s;
+  s.rays = 64;
+  s.sensor_rays = 256;
+  s.bounces = 3;
+  s.side_importance = 1e-3;
+  const auto whole = dl::compute_transfer(scene, all, s);
+  const std::vector<dl::SamplePoint> part(all.begin() + 4, all.begin() + 8);
+  s.point_index_offset = 4;
+  s.activation_sensors = all;
+  const auto shard = dl::compute_transfer(scene, part, s);
+  EXPECT_EQ(shard.stats.vertex_points, whole.stats.vertex_points);
+  for (std::size_t p = 0; p < part.size(); ++p) {
+    for (std::size_t i = 0; i < 9; ++i) EXPECT_EQ(shard.sensors.sky_row(p)[i], whole.sensors.sky_row(p + 4)[i]) << p;
+    EXPECT_EQ(shard.sensors.ground[p], whole.sensors.ground[p + 4]) << p;
+  }
+  s.point_index_offset = 10;  // [10, 14) is not within the 12
+  EXPECT_THROW(dl::compute_transfer(scene, part, s), dl::InvalidArgument);
+}
+
 TEST(Transfer, ProgressReachesOneAndCancelThrows) {
   const dl::RayScene scene(small_room());
   std::vector<dl::SamplePoint> pts(50, dl::SamplePoint{{1, 1, 1}, {0, 0, 1}});
@@ -228,6 +307,9 @@ TEST(Transfer, BadSettingsAreRejected) {
   s.bands = 3;
   s.rays = 0;
   EXPECT_THROW(dl::compute_transfer(scene, pts, s), dl::InvalidArgument);
+  s.side_importance = 1.5;
+  EXPECT_THROW(dl::compute_transfer(scene, pts, s), dl::InvalidArgument);
+  s.side_importance = 0.0;
   std::vector<dl::SamplePoint> bad{{{1, 1, 1}, {0, 0, 0}}};
   EXPECT_THROW(dl::compute_transfer(scene, bad, {}), dl::InvalidArgument);
 }

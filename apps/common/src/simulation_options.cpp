@@ -13,6 +13,9 @@ nlohmann::ordered_json transfer_stats_json(const dl::TransferStats& direct, cons
   auto one = [](const dl::TransferStats& s) {
     return nlohmann::ordered_json{{"sensors", s.sensor_points},
                                   {"bounce_mesh_vertices", s.vertex_points},
+                                  {"vertex_sides", s.vertex_points},
+                                  {"vertex_sides_below_importance", s.sides_below_importance},
+                                  {"dropped_side_importance", s.dropped_importance},
                                   {"occlusion_rays", s.occlusion_rays},
                                   {"closest_hit_rays", s.closest_hit_rays},
                                   {"sky_patch_rays", s.patch_rays + s.patch_extra_rays},
@@ -47,6 +50,12 @@ void SimulationOptions::add_to(CLI::App& app) {
   app.add_option("--far-vertex-rays", far_vertex_rays,
                  "Bounce-mesh vertices far from the sensors where the mesh is finer than --max-edge-angle: fewer (rays in "
                  "proportion to the vertex's share of the solid angle, at least 8) or all (--bounce-rays each)")
+      ->capture_default_str();
+  app.add_option("--side-importance", s.side_importance,
+                 "Importance budget of the bounce mesh: the least important vertex sides (importance: the mean over the "
+                 "sensors of the weight with which a side's irradiance reaches them through the gathers) are left out, as "
+                 "black, while their importances sum to at most this; the sensors' mean illuminance then drops by at most "
+                 "this × the sides' irradiance (≈ Dv), to first order; 0 = every side a gather meets [0, 1]")
       ->capture_default_str();
   app.add_option("--sun-disc-samples", s.sun_disc_samples, "Visibility rays over the sun's disc [1, 256]")->capture_default_str();
   app.add_option("--sun-bounce-rays", s.sun_bounce_rays, "Gather rays per sensor for the sun's interreflection [16, 65536]")
@@ -90,6 +99,7 @@ std::string SimulationOptions::transfer_text(bool patches) const {
   t << "bands=" << s.bands << " rays=" << (patches ? s.sky_patch_rays : s.rays) << " bounce_rays=" << s.bounce_rays
     << (s.sensor_bounce_rays > 0 ? " gather_rays=" + std::to_string(s.sensor_bounce_rays) : std::string())
     << " bounces=" << s.bounces << " max_edge_m=" << s.max_edge_m << " seed=" << s.seed;
+  if (s.side_importance > 0.0) t << " side_importance=" << s.side_importance;
   if (max_edge_angle_deg > 0.0) t << " max_edge_angle_deg=" << max_edge_angle_deg << " far_vertex_rays=" << far_vertex_rays;
   if (patches)
     t << " sky_patches=MF" << s.sky_patches << "/depth" << s.sky_patch_depth << " bounce_sky_patches=MF" << s.bounce_sky_patches;
@@ -102,7 +112,7 @@ nlohmann::ordered_json SimulationOptions::summary_json() const {
   const StudySettings& s = settings;
   return {{"bands", s.bands}, {"rays", s.rays}, {"bounce_rays", s.bounce_rays}, {"gather_rays", s.sensor_bounce_rays},
           {"bounces", s.bounces},
-          {"max_edge_m", s.max_edge_m}, {"max_edge_angle_deg", max_edge_angle_deg}, {"far_vertex_rays", far_vertex_rays}, {"sun_disc_samples", s.sun_disc_samples}, {"sun_bounce_rays", s.sun_bounce_rays},
+          {"max_edge_m", s.max_edge_m}, {"max_edge_angle_deg", max_edge_angle_deg}, {"far_vertex_rays", far_vertex_rays}, {"side_importance", s.side_importance}, {"sun_disc_samples", s.sun_disc_samples}, {"sun_bounce_rays", s.sun_bounce_rays},
           {"seed", s.seed}, {"sky_basis", sky_basis}, {"sky_patches_mf", s.sky_patches},
           {"sky_patch_depth", s.sky_patch_depth}, {"sky_patch_rays", s.sky_patch_rays},
           {"bounce_sky_patches_mf", s.bounce_sky_patches}, {"sh_error_target", s.sh_error_target}};

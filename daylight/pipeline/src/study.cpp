@@ -30,6 +30,7 @@ void StudySettings::validate() const {
   require_in_range("--bounces", bounces, 0, 16);
   require_in_range("--max-edge", max_edge_m, 1e-3, 100.0, "m");
   require_in_range("--max-edge-angle", rad_to_deg(max_edge_angle_rad), 0.0, 45.0, "°");
+  require_in_range("--side-importance", side_importance, 0.0, 1.0);
   require_in_range("--sun-disc-samples", sun_disc_samples, 1, 256);
   require_in_range("--sun-bounce-rays", sun_bounce_rays, 16, 65536);
   require_in_range("--threads", threads, 0, 1024);
@@ -50,6 +51,7 @@ SensorTransferSettings StudySettings::transfer_settings(bool patches) const {
   ts.max_edge_m = max_edge_m;
   ts.max_edge_angle_rad = max_edge_angle_rad;
   ts.vertex_ray_falloff = far_vertex_ray_falloff;
+  ts.side_importance = side_importance;
   ts.seed = seed;
   ts.threads = threads;
   ts.sky_patches = patches ? sky_patches : 0;

@@ -89,6 +89,8 @@ SensorTransfer compute_sensor_transfer(const SceneGeometry& geometry, std::span<
       ts.vertex_ray_falloff.focus_hi = hi;
     }
     ts.bounces = s.bounces;
+    ts.side_importance = s.side_importance;
+    ts.activation_sensors = s.activation_sensors;
     ts.seed = s.seed + 1;
     ts.vertex_output = s.vertex_output;
     ts.sky_patches = 0;

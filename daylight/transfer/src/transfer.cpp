@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -25,8 +26,10 @@ namespace dl {
 
 std::string TransferStats::summary() const {
   std::ostringstream s;
-  s << sensor_points << " sensors, " << vertex_points << " vertices (" << points_without_rays
-    << " open: analytic, no rays); rays: " << occlusion_rays << " occlusion + " << closest_hit_rays
+  s << sensor_points << " sensors, " << vertex_points << " vertex sides"
+    << (sides_below_importance ? " (" + std::to_string(sides_below_importance) + " more below the side importance)"
+                               : std::string())
+    << " (" << points_without_rays << " open: analytic, no rays); rays: " << occlusion_rays << " occlusion + " << closest_hit_rays
     << " closest-hit, " << rays_skipped_outside_bounds << " skipped (outside the scene box); "
     << vertex_bounce_passes << " vertex bounce pass(es)"
     << (gather_entries ? "; " + std::to_string(gather_entries) + " stored gather entries" : std::string())
@@ -245,9 +248,25 @@ struct PassSpec {
   std::vector<double>* gather_out = nullptr;           // gathered rows (points × row)
   std::vector<GatherList>* store_gathers = nullptr;    // keep each point's merged gather
   const std::vector<GatherList>* stored_gathers = nullptr;  // gather from these instead of tracing
-  std::vector<std::atomic<std::uint8_t>>* marks = nullptr;  // set marks[side] for every side a gather meets
+  // Side importance (TransferSettings::side_importance): add I(p) · w to importance[side] for every side a
+  // gather meets; I(p) = (*point_importance)[p], or sensor_importance when null.
+  std::vector<std::atomic<std::uint64_t>>* importance = nullptr;
+  const std::vector<double>* point_importance = nullptr;
+  double sensor_importance = 1.0;
   const std::vector<std::int32_t>* side_slot = nullptr;     // traced gathers: side → row of gather_source
 };
+
+// Importance of the vertex sides, summed in fixed point (units of 2⁻⁴⁸ ≈ 3.6·10⁻¹⁵; 0 = not met by any
+// gather): integer addition is associative, so the sums are the same for any order of the updates (thread-
+// independent, unlike a floating-point sum). Each term is rounded up, so a met side counts as met however
+// small its weight, and a sum only over-estimates (by < 1 unit per term: keeps a side rather than drops it).
+// Range: a side's importance is at most Σ_k ρ^k ≤ 1/(1 − ρ_max) over the bounces (< 2¹⁵ units of 1).
+constexpr double kImportanceUnits = 0x1.0p48;
+void add_importance(std::atomic<std::uint64_t>& a, double importance) {
+  const double u = std::ceil(std::min(importance, 0x1.0p14) * kImportanceUnits);
+  a.fetch_add(static_cast<std::uint64_t>(std::max(1.0, u)), std::memory_order_relaxed);
+}
+double importance_of(std::uint64_t units) { return static_cast<double>(units) / kImportanceUnits; }
 
 // Gather lists hold vertex sides while they are traced; the rows are per computed side (slot): entries of
 // sides that were not computed (−1) are dropped (they carry light only beyond the bounces asked for).
@@ -880,8 +899,11 @@ class Tracer {
         for (std::size_t j = 0; j < M; ++j) sc.tau[sc.ray_dir[j]] = m_impl.pane_transmittance(sc.hits[j].ray);
       }
       merge_hits(sc, t, M, invN);
-      if (spec.marks)
-        for (const GatherEntry& e : sc.gather_list) (*spec.marks)[e.vertex].store(1, std::memory_order_relaxed);
+      if (spec.importance) {
+        const double ip = spec.point_importance ? (*spec.point_importance)[p] : spec.sensor_importance;
+        for (const GatherEntry& e : sc.gather_list)
+          add_importance((*spec.importance)[e.vertex], ip * static_cast<double>(e.weight));
+      }
       if (gout) {
         if (spec.side_slot) remap(sc.gather_list, *spec.side_slot);
         accumulate(sc.gather_list, *spec.gather_source, gout);
@@ -1276,6 +1298,12 @@ TransferResult compute_transfer(const RayScene& scene, std::span<const SamplePoi
                           " must divide the bounce sky patch subdivision = " + std::to_string(settings.bounce_sky_patches));
   require_in_range("sky patch refinement depth", settings.sky_patch_depth, 1, 10);
   require_in_range("gather memory limit", static_cast<double>(settings.gather_memory_limit_bytes), 0.0, 0x1.0p40, "bytes");
+  require_in_range("side importance", settings.side_importance, 0.0, 1.0);
+  if (!settings.activation_sensors.empty() &&
+      settings.point_index_offset + sensors.size() > settings.activation_sensors.size())
+    throw InvalidArgument("sensors " + std::to_string(settings.point_index_offset) + " … " +
+                          std::to_string(settings.point_index_offset + sensors.size()) + " are not within the " +
+                          std::to_string(settings.activation_sensors.size()) + " activation sensors");
   const auto t0 = std::chrono::steady_clock::now();
   const int threads = resolve_threads(settings.threads);
   TransferResult res;
@@ -1318,7 +1346,21 @@ TransferResult compute_transfer(const RayScene& scene, std::span<const SamplePoi
   const bool store_sensors = bounces > 0 && static_cast<double>(S) * sensor_rays * entry_bytes <=
                                                 0.5 * static_cast<double>(s.gather_memory_limit_bytes);
   st.gathers_stored = store;
-  const double total_work = static_cast<double>(S) * (bounces > 0 && !store_sensors ? 2.0 : 1.0) +
+  // A shard's activation: the gathers of the other sensors of the whole computation, for their importance
+  // only (the shard's own sensors are traced below, as in the whole).
+  std::vector<Points> others;
+  if (bounces > 0 && !s.activation_sensors.empty()) {
+    const std::span<const SamplePoint> all = s.activation_sensors;
+    const std::size_t b = s.point_index_offset, e = b + S;
+    TransferSettings so = s;
+    so.point_index_offset = 0;
+    if (b > 0) others.push_back(make_sensor_points(scene, all.subspan(0, b), so));
+    so.point_index_offset = e;
+    if (e < all.size()) others.push_back(make_sensor_points(scene, all.subspan(e), so));
+  }
+  double other_sensors = 0.0;
+  for (const Points& o : others) other_sensors += static_cast<double>(o.origin.size());
+  const double total_work = static_cast<double>(S) * (bounces > 0 && !store_sensors ? 2.0 : 1.0) + other_sensors +
                             static_cast<double>(V) * (1.0 + passes);
   std::atomic<bool> cancel{false};
   tbb::task_arena arena(threads);
@@ -1330,18 +1372,30 @@ TransferResult compute_transfer(const RayScene& scene, std::span<const SamplePoi
 
     // Which vertex sides to compute: those the sensors' gathers meet, then those their gathers meet, ...
     // (bounces levels: a side h gathers from the sensors carries light to them only through its first
-    // k − h bounces), and every front when the vertex output is asked. Sides are computed level by level in
-    // side order, so the set and every number are independent of the thread count; sides no sensor can
-    // reach (the outside of a closed room, the back of a one-sided wall) cost nothing.
+    // k − h bounces), and every front when the vertex output is asked — less the least important ones while
+    // their importances sum to at most s.side_importance (TransferSettings). Importance, the adjoint of the
+    // gathers: a sensor has I = 1/S (S sensors, all of them in a shard's computation), and a side met by the
+    // gather of a computed point p with merged weight w_ps gets I(s) = Σ_p I(p) w_ps, so that I(s) is the
+    // mean over the sensors of ∂E_sensor/∂E_s along the computed chains, and leaving a set D of sides out
+    // (their light counts as 0) lowers the sensors' mean illuminance by Σ_D I(s) E_s to first order
+    // (E_s: the side's irradiance). Sides are computed level by level in side order and the sums are exact
+    // (fixed point), so the set and every number are independent of the thread count; sides no sensor can
+    // reach (the outside of a closed room, the back of a one-sided wall) cost nothing. A side's importance
+    // is what it has when its level is activated: later levels may raise that of a side left out, which is
+    // then reconsidered (the budget applies to the sides left out at the end), and they add to computed
+    // sides without passing on (a truncation: the importances are under-estimates).
     std::vector<std::int32_t> slot(2 * V, -1);
     std::vector<std::uint32_t> side_of_slot;
-    std::vector<std::atomic<std::uint8_t>> marks(2 * V);
-    for (auto& m : marks) m.store(0, std::memory_order_relaxed);
+    std::vector<std::atomic<std::uint64_t>> importance(2 * V);
+    for (auto& m : importance) m.store(0, std::memory_order_relaxed);
+    const double activation_sensors = static_cast<double>(s.activation_sensors.empty() ? S : s.activation_sensors.size());
     std::vector<GatherList> sensor_gathers(store_sensors ? S : 0);
     if (bounces > 0) {
       PassSpec spec;
       spec.trace_hits = true;
-      spec.marks = &marks;
+      spec.importance = &importance;
+      spec.sensor_importance = 1.0 / std::max(1.0, activation_sensors);
+      for (const Points& o : others) tracer.run(o, spec, nullptr, nullptr, nullptr);
       if (store_sensors) {  // this pass is the sensors' pass: direct light and the stored gathers
         spec.direct_sh = true;
         spec.direct_fine = s.sky_patches > 0;
@@ -1349,19 +1403,38 @@ TransferResult compute_transfer(const RayScene& scene, std::span<const SamplePoi
       }
       tracer.run(sp, spec, store_sensors ? &direct : nullptr, store_sensors ? &fine_rows : nullptr, nullptr);
     }
-    if (s.vertex_output)
-      for (std::size_t v = 0; v < V; ++v) marks[v].store(1, std::memory_order_relaxed);
+    others.clear();
+    // The vertex output wants every side its vertices' gathers meet: no budget.
+    const auto budget_units =
+        static_cast<std::uint64_t>(std::floor((s.vertex_output ? 0.0 : s.side_importance) * kImportanceUnits));
     std::vector<double> X;  // rows per computed side (slot)
     std::vector<GatherList> gathers;
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> candidates;  // (importance units, side)
     for (int level = 0; need_vertices && level <= bounces; ++level) {
+      candidates.clear();
+      for (std::size_t sd = 0; sd < 2 * V; ++sd) {
+        const std::uint64_t u = importance[sd].load(std::memory_order_relaxed);
+        const bool forced = s.vertex_output && sd < V;
+        if (slot[sd] < 0 && (u > 0 || forced))
+          candidates.emplace_back(forced ? std::numeric_limits<std::uint64_t>::max() : u, static_cast<std::uint32_t>(sd));
+      }
+      if (budget_units > 0) {  // leave out the least important (ties: the lower side first) within the budget
+        std::sort(candidates.begin(), candidates.end());
+        std::uint64_t left_out = 0;
+        std::size_t k = 0;
+        while (k < candidates.size() && left_out + candidates[k].first <= budget_units) left_out += candidates[k++].first;
+        candidates.erase(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(k));
+        std::sort(candidates.begin(), candidates.end(), [](const auto& x, const auto& y) { return x.second < y.second; });
+      }
+      if (candidates.empty()) break;
       std::vector<std::uint32_t> frontier;
-      for (std::size_t sd = 0; sd < 2 * V; ++sd)
-        if (marks[sd].load(std::memory_order_relaxed) && slot[sd] < 0) {
-          slot[sd] = static_cast<std::int32_t>(side_of_slot.size());
-          side_of_slot.push_back(static_cast<std::uint32_t>(sd));
-          frontier.push_back(static_cast<std::uint32_t>(sd));
-        }
-      if (frontier.empty()) break;
+      std::vector<double> frontier_importance;
+      for (const auto& [u, sd] : candidates) {
+        slot[sd] = static_cast<std::int32_t>(side_of_slot.size());
+        side_of_slot.push_back(sd);
+        frontier.push_back(sd);
+        frontier_importance.push_back(importance_of(importance[sd].load(std::memory_order_relaxed)));
+      }
       const Points vp = make_side_points(v_origin, v_normal, support, vertex_rays, s, frontier);
       std::vector<double> rows(frontier.size() * R, 0.0);
       std::vector<GatherList> lists(store ? frontier.size() : 0);
@@ -1369,13 +1442,26 @@ TransferResult compute_transfer(const RayScene& scene, std::span<const SamplePoi
       spec.trace_hits = bounces > 0;
       spec.direct_rows = true;
       spec.store_gathers = store ? &lists : nullptr;
-      spec.marks = bounces > 0 ? &marks : nullptr;
+      // The last level's gathers lead beyond the bounces: no importance from them.
+      spec.importance = bounces > 0 && level < bounces ? &importance : nullptr;
+      spec.point_importance = &frontier_importance;
       tracer.run(vp, spec, nullptr, nullptr, &rows);
       X.insert(X.end(), rows.begin(), rows.end());
       for (auto& g : lists) gathers.push_back(std::move(g));
     }
+    std::vector<std::pair<std::uint64_t, std::uint32_t>>().swap(candidates);
     const std::size_t A = side_of_slot.size();
     st.vertex_points = A;
+    std::uint64_t left_out = 0;
+    for (std::size_t sd = 0; sd < 2 * V; ++sd) {
+      const std::uint64_t u = importance[sd].load(std::memory_order_relaxed);
+      if (u > 0 && slot[sd] < 0) {
+        ++st.sides_below_importance;
+        left_out += u;
+      }
+    }
+    st.dropped_importance = importance_of(left_out);
+    std::vector<std::atomic<std::uint64_t>>().swap(importance);
     if (store)
       for (auto& g : gathers) {
         remap(g, slot);

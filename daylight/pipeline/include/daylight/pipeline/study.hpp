@@ -44,6 +44,12 @@ struct StudySettings {
   double max_edge_angle_rad = 0.17453292519943295;  // 10°
   /// far vertices of a mesh finer than that angle trace fewer rays (dl::VertexRayFalloff); false: all `bounce_rays`
   bool far_vertex_ray_falloff = true;
+  /// bounce-mesh vertex sides left out, least important first, while their importances (the mean over the
+  /// sensors of the weight with which a side's irradiance reaches them, dl::TransferSettings::side_importance)
+  /// sum to at most this, [0, 1]: the sensors' mean illuminance drops by at most this × the left-out sides'
+  /// largest irradiance (≈ D_v) to first order. Office floor (references/transfer_accuracy.md): 0 → 1e-5 →
+  /// 1e-4: 131,648 → 64,978 → 50,148 sides, 457 → 329 → 307 MB, mean illuminance −0.05 % / −0.34 %
+  double side_importance = 1e-5;
   int sun_disc_samples = 1;   ///< visibility rays over the sun's disc (penumbra), [1, 256]
   int sun_bounce_rays = 4096; ///< gather rays per sensor for the sun's interreflected part, [16, 65536]; low suns need
                               ///< many (sidelit room, sun 15°: 256 rays 5.0 % mean error, 4096 rays 1.2 %)

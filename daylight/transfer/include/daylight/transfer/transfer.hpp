@@ -202,12 +202,34 @@ struct TransferSettings {
   /// they fit in this many bytes; otherwise they are traced again in every bounce pass (same rays, same
   /// results, more time). [0, 2⁴⁰]
   std::size_t gather_memory_limit_bytes = std::size_t{1} << 30;
+  /// Importance budget of the vertex sides (bounces > 0, ignored with vertex_output). The importance of a
+  /// vertex side is the adjoint of the gathers: each of the S sensors has I = 1/S, and a side met by the
+  /// gather of a computed point p with merged weight w_ps (ρ of the hit triangle × Σ barycentrics / N: the
+  /// factor of the side's row in p's next bounce) gets I(s) = Σ_p I(p) w_ps — the mean over the sensors of
+  /// ∂E_sensor/∂E_s along the computed chains of gathers. The least important sides met (ties: lower side
+  /// index first) are left out while their importances sum to at most this; a side left out counts as black,
+  /// as one beyond the bounces does. Leaving out a set D lowers the sensors' mean illuminance by
+  /// Σ_D I(s) E_s ≤ side_importance × max_D E_s to first order (E_s: the side's irradiance, at most about
+  /// the unobstructed horizontal illuminance D_v for sky light; the importances are under-estimates, as
+  /// chains through sides computed earlier are not passed on). Office floor in a city block, 1e-5: half
+  /// the sides, mean −0.05 % (references/transfer_accuracy.md). 0: every side a gather meets. [0, 1]
+  double side_importance = 0.0;
+  /// The sensors whose gathers decide which vertex sides are computed (their importance), when not empty:
+  /// all the sensors of a sharded computation (global indices from 0; `sensors` must be the run
+  /// [point_index_offset, point_index_offset + size) of them), so that every shard computes the same sides
+  /// as the whole and merges stay bit-identical. Costs the other sensors' gather rays (not stored). The
+  /// span must outlive the call.
+  std::span<const SamplePoint> activation_sensors;
 };
 
 /// What was simulated and what it cost.
 struct TransferStats {
   std::size_t sensor_points = 0;
-  std::size_t vertex_points = 0;
+  std::size_t vertex_points = 0;              ///< vertex sides computed (TransferSettings::side_importance)
+  std::size_t sides_below_importance = 0;     ///< sides a gather met that were left out (side_importance)
+  /// Σ of their importances (≤ side_importance): the sensors' mean illuminance lost, to first order, per
+  /// unit of the left-out sides' irradiance (≤ this × the largest of them)
+  double dropped_importance = 0.0;
   std::size_t points_without_rays = 0;        ///< point-passes with nothing above the horizon: analytic, no rays
   std::uint64_t occlusion_rays = 0;
   std::uint64_t closest_hit_rays = 0;
@@ -279,6 +301,10 @@ struct SensorTransferSettings {
   int threads = 0;
   bool vertex_output = false;          ///< keep the refined mesh's vertex transfer (k bounces)
   std::size_t point_index_offset = 0;  ///< shards
+  /// Pass 2: vertex sides below this importance are not computed (TransferSettings::side_importance), [0, 1].
+  double side_importance = 0.0;
+  /// Pass 2: all the sensors of a sharded computation (TransferSettings::activation_sensors); empty = `sensors`.
+  std::span<const SamplePoint> activation_sensors;
 };
 
 struct SensorTransfer {
