@@ -6,9 +6,12 @@ each with its error against the brute-force path tracer on a fixed subset of 200
 
 A benchmark (prints a table; never asserts a time). Usage:
   office_scaling.py DAYLIGHT_EXE WORK_DIR [--reference-paths N] [--cases base,sensors,triangles,bounces]
+(further case groups: importance, knobs)
 The reference (200 sensors, N paths, 40 reflections) is computed once into WORK_DIR/ref200_N.csv and reused;
-each case runs twice: the full grid (time, memory) and the 200-sensor subset (error; the transfer of a sensor
-does not depend on the others, the bounce mesh is refined around the sensors' bounding box in both).
+each case runs the full grid (time, memory) and takes the error from its rows of the subset; a case with
+another grid runs the 200-sensor subset again (the bounce mesh is refined around the sensors' bounding box
+in both; the vertex sides computed follow the sensors' importance, --side-importance, so that error is of
+a 200-sensor run).
 Error: over sensors with DF >= 0.5 % (E >= 0.005 Dv), mean signed and mean absolute relative error of E,
 beside the reference's own mean relative standard error (the floor of what the table can show)."""
 import csv, os, subprocess, sys, time
@@ -87,6 +90,11 @@ def main():
         table += [('ground cell 0.5 m', 0.5, 0.25, []), ('ground cell 0.25 m', 0.25, 0.25, [])]
     if 'bounces' in want:
         table += [('bounces 2', 2.0, 0.25, ['--bounces', '2']), ('bounces 4', 2.0, 0.25, ['--bounces', '4'])]
+    if 'importance' in want:  # the bounce mesh's side importance budget (default 1e-5)
+        table += [('side importance 0', 2.0, 0.25, ['--side-importance', '0']),
+                  ('side importance 1e-6', 2.0, 0.25, ['--side-importance', '1e-6']),
+                  ('side importance 1e-4', 2.0, 0.25, ['--side-importance', '1e-4']),
+                  ('side importance 1e-3', 2.0, 0.25, ['--side-importance', '1e-3'])]
     if 'knobs' in want:
         table += [('gather rays 512', 2.0, 0.25, ['--gather-rays', '512']),
                   ('gather rays 8192', 2.0, 0.25, ['--gather-rays', '8192']),
@@ -103,9 +111,12 @@ def main():
         tris = sum(1 for l in open(obj) if l.startswith('f ')) * 2
         out = os.path.join(work, 'full.csv')
         cpu, wall, mb = run([exe, 'transfer', obj, '--up', 'z', '--sensors', sensors] + SKY + extra + ['--quiet', '--csv', out])
-        out = os.path.join(work, 'sub.csv')
-        run([exe, 'transfer', obj, '--up', 'z', '--sensors', sub] + SKY + extra + ['--quiet', '--csv', out])
-        got = load(out)
+        if spacing == 0.25:  # the subset's rows of the full run (the side importance depends on all the sensors)
+            got = load(out)[::43][:200]
+        else:
+            out = os.path.join(work, 'sub.csv')
+            run([exe, 'transfer', obj, '--up', 'z', '--sensors', sub] + SKY + extra + ['--quiet', '--csv', out])
+            got = load(out)
         rel, se = [], []
         for g, r in zip(got, ref):
             e = float(r['total_lx'])

@@ -22,7 +22,8 @@
 // vertex has two sides with their own state, the front (where its normal points) and the back, and a hit
 // gathers from the side the ray arrives at — so a wall whose normal points the wrong way reflects as well
 // as one that is right. Only the sides the sensors' gathers reach (within the bounces) are computed: the
-// outside of a closed room costs nothing. The brute-force reference follows the same rules. Vertex density
+// outside of a closed room costs nothing; and of those, the least important are left out within a budget
+// (TransferSettings::side_importance). The brute-force reference follows the same rules. Vertex density
 // limits the accuracy of the bounce: refine_geometry() subdivides large triangles.
 //
 // Ray origins: offset by ε = 2·10⁻⁵ × max(scene extent, largest |coordinate|, 1 m) along the point's
