@@ -95,6 +95,24 @@ std::vector<dl::Vec3> pixel_directions(const render::gl::Camera& c, int width, i
   return d;
 }
 
+// The EXR attributes every render carries: sun, sky, time and place when given, the command line.
+apps::ImageAttributes image_attributes(const Options& o, const dl::Sky& sky, const apps::ResolvedSun& sun) {
+  apps::RenderMetadata meta;
+  meta.sun_altitude_deg = dl::rad_to_deg(sun.angles.altitude_rad);
+  meta.sun_azimuth_deg = dl::rad_to_deg(sun.angles.azimuth_rad);
+  meta.sky_model = sky.model_name();
+  meta.zenith_luminance_cd_m2 = sky.zenith_luminance_cd_m2();
+  meta.quantity = "luminance";
+  if (sun.position) {
+    meta.time_iso8601 = o.sun.time;
+    const dl::Location where = o.sun.location();
+    meta.latitude_deg = where.latitude_deg;
+    meta.longitude_deg = where.longitude_deg;
+  }
+  meta.command_line = o.command_line;
+  return meta.to_attributes();
+}
+
 // The camera of --camera-position/--camera-target/--fov, or the default view framing `positions`
 // (x, y, z per vertex): the same for the PRT render and the reference.
 render::gl::Camera resolve_camera(const Options& o, std::span<const float> positions) {
@@ -267,14 +285,7 @@ int run_reference(const Options& o, const dl::Sky& sky, const apps::ResolvedSun&
       const float v = ref.luminance.at(x, y);
       rgb.at(x, y) = render::Rgb{v, v, v};  // grey materials: linear RGB = Y
     }
-  apps::RenderMetadata meta;
-  meta.sun_altitude_deg = dl::rad_to_deg(sun.angles.altitude_rad);
-  meta.sun_azimuth_deg = dl::rad_to_deg(sun.angles.azimuth_rad);
-  meta.sky_model = sky.model_name();
-  meta.zenith_luminance_cd_m2 = sky.zenith_luminance_cd_m2();
-  meta.quantity = "luminance";
-  meta.command_line = o.command_line;
-  apps::ImageAttributes attributes = meta.to_attributes();
+  apps::ImageAttributes attributes = image_attributes(o, sky, sun);
   attributes["daylight.renderer"] = "reference: brute-force path tracer per pixel (dl::reference_illuminance), " +
                                     std::to_string(o.paths) + " paths x " + std::to_string(o.reference_bounces) +
                                     " reflections per surface pixel";
@@ -360,20 +371,7 @@ int run(Options& o) {
   const render::ImageRgbF rgb = renderer.read_rgb();
   const render::ImageF luminance = renderer.read_luminance();
 
-  apps::RenderMetadata meta;
-  meta.sun_altitude_deg = dl::rad_to_deg(sun.angles.altitude_rad);
-  meta.sun_azimuth_deg = dl::rad_to_deg(sun.angles.azimuth_rad);
-  meta.sky_model = sky.model_name();
-  meta.zenith_luminance_cd_m2 = sky.zenith_luminance_cd_m2();
-  meta.quantity = "luminance";
-  if (sun.position) {
-    meta.time_iso8601 = o.sun.time;
-    const dl::Location where = o.sun.location();
-    meta.latitude_deg = where.latitude_deg;
-    meta.longitude_deg = where.longitude_deg;
-  }
-  meta.command_line = o.command_line;
-  apps::ImageAttributes attributes = meta.to_attributes();
+  apps::ImageAttributes attributes = image_attributes(o, sky, sun);
   attributes["daylight.sun_normal_illuminance_lx"] = std::to_string(sky.sun_normal_illuminance_lx());
   attributes["daylight.ground_luminance_cd_m2"] = std::to_string(sky.ground_luminance_cd_m2());
   attributes["daylight.sh_bands"] = std::to_string(scene.bands);
