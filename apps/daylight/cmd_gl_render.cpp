@@ -97,20 +97,31 @@ std::vector<dl::Vec3> pixel_directions(const render::gl::Camera& c, int width, i
 
 // The EXR attributes every render carries: sun, sky, time and place when given, the command line.
 apps::ImageAttributes image_attributes(const Options& o, const dl::Sky& sky, const apps::ResolvedSun& sun) {
-  apps::RenderMetadata meta;
-  meta.sun_altitude_deg = dl::rad_to_deg(sun.angles.altitude_rad);
-  meta.sun_azimuth_deg = dl::rad_to_deg(sun.angles.azimuth_rad);
-  meta.sky_model = sky.model_name();
-  meta.zenith_luminance_cd_m2 = sky.zenith_luminance_cd_m2();
-  meta.quantity = "luminance";
-  if (sun.position) {
-    meta.time_iso8601 = o.sun.time;
-    const dl::Location where = o.sun.location();
-    meta.latitude_deg = where.latitude_deg;
-    meta.longitude_deg = where.longitude_deg;
-  }
+  apps::RenderMetadata meta = apps::sky_image_metadata(sky, sun, o.sun);
   meta.command_line = o.command_line;
   return meta.to_attributes();
+}
+
+// The false-colour scale of a luminance PNG: --fc-* options, the defaults from the image (max, max/1000).
+render::FalseColourSpec luminance_false_colour(const Options& o, const render::ImageF& luminance) {
+  render::FalseColourSpec fc;
+  fc.quantity = render::PhotometricQuantity::Luminance;
+  fc.scale = render::parse_false_colour_scale(o.fc_scale);
+  const render::LuminanceStats stats = render::compute_luminance_stats(luminance);
+  fc.max_value = o.fc_max > 0.0 ? o.fc_max : std::max(stats.max_cd_m2, 1e-3);
+  fc.min_value = o.fc_min > 0.0 ? o.fc_min : (fc.scale == render::FalseColourScale::Log ? fc.max_value * 1e-3 : 0.0);
+  fc.bands = o.fc_bands;
+  render::validate(fc);
+  return fc;
+}
+
+// The tone curve of a PNG: --tone, --ev, --display-max, metered from the image.
+render::ToneCurve tone_curve(const Options& o, const render::ImageRgbF& rgb) {
+  render::ToneSettings ts;
+  ts.op = render::parse_tone_operator(o.tone);
+  ts.ev100 = o.ev100;
+  ts.display_max_cd_m2 = o.display_max_cd_m2;
+  return render::resolve_tone_curve(ts, render::compute_luminance_stats(rgb));
 }
 
 // The camera of --camera-position/--camera-target/--fov, or the default view framing `positions`
@@ -294,21 +305,10 @@ int run_reference(const Options& o, const dl::Sky& sky, const apps::ResolvedSun&
   if (!o.png.empty()) {
     render::Image8 image;
     if (o.false_colour) {
-      render::FalseColourSpec fc;
-      fc.quantity = render::PhotometricQuantity::Luminance;
-      fc.scale = render::parse_false_colour_scale(o.fc_scale);
-      const render::LuminanceStats stats = render::compute_luminance_stats(ref.luminance);
-      fc.max_value = o.fc_max > 0.0 ? o.fc_max : std::max(stats.max_cd_m2, 1e-3);
-      fc.min_value = o.fc_min > 0.0 ? o.fc_min : (fc.scale == render::FalseColourScale::Log ? fc.max_value * 1e-3 : 0.0);
-      fc.bands = o.fc_bands;
-      render::validate(fc);
+      const render::FalseColourSpec fc = luminance_false_colour(o, ref.luminance);
       image = render::with_legend(render::false_colour_image(ref.luminance, fc), fc);
     } else {
-      render::ToneSettings ts;
-      ts.op = render::parse_tone_operator(o.tone);
-      ts.ev100 = o.ev100;
-      ts.display_max_cd_m2 = o.display_max_cd_m2;
-      image = render::tone_map_image(render::resolve_tone_curve(ts, render::compute_luminance_stats(rgb)), rgb);
+      image = render::tone_map_image(tone_curve(o, rgb), rgb);
     }
     apps::write_png(o.png, image);
   }
@@ -327,7 +327,7 @@ int run(Options& o) {
   dl::require_in_range("--fov", o.fov_deg, 1.0, 170.0, "deg");
   dl::require_in_range("--shadow-map-size", o.shadow_map_size, 64, 8192, "texels");
   const render::gl::SunShadow shadow = parse_shadow(o.shadow);
-  const render::ToneOperator op = render::parse_tone_operator(o.tone);
+  render::parse_tone_operator(o.tone);  // validated before any work (the PNG needs it at the end)
   if (o.ev100) dl::require_in_range("--ev", *o.ev100, -20.0, 40.0, "EV");
   dl::require_in_range("--display-max", o.display_max_cd_m2, 1.0, 1e4, "cd/m2");
   if ((o.camera_position.empty()) != (o.camera_target.empty()))
@@ -390,29 +390,17 @@ int run(Options& o) {
   if (!o.png.empty()) {
     render::Image8 image;
     if (o.false_colour) {
-      render::FalseColourSpec fc;
-      fc.quantity = render::PhotometricQuantity::Luminance;
-      fc.scale = render::parse_false_colour_scale(o.fc_scale);
-      const render::LuminanceStats stats = render::compute_luminance_stats(luminance);
-      fc.max_value = o.fc_max > 0.0 ? o.fc_max : std::max(stats.max_cd_m2, 1e-3);
-      fc.min_value = o.fc_min > 0.0 ? o.fc_min
-                                    : (fc.scale == render::FalseColourScale::Log ? fc.max_value * 1e-3 : 0.0);
-      fc.bands = o.fc_bands;
-      render::validate(fc);
+      const render::FalseColourSpec fc = luminance_false_colour(o, luminance);
       renderer.tone_map(render::gl::false_colour_shader(fc));
       image = render::with_legend(renderer.read_display(), fc);
     } else {
-      render::ToneSettings ts;
-      ts.op = op;
-      ts.ev100 = o.ev100;
-      ts.display_max_cd_m2 = o.display_max_cd_m2;
-      const render::ToneCurve curve = render::resolve_tone_curve(ts, render::compute_luminance_stats(rgb));
-      renderer.tone_map(render::gl::tone_shader(curve));
+      renderer.tone_map(render::gl::tone_shader(tone_curve(o, rgb)));
       image = renderer.read_display();
     }
     apps::write_png(o.png, image);
     if (!o.quiet) std::cerr << "daylight render: wrote " << o.png << "\n";
   }
+  // The per-material split needs the file's materials: the scene is read once more (only with --compare).
   if (!o.compare.empty()) compare_to_reference(luminance, o.compare, o.scene.load(), camera, o.compare_png, o.scene.threads);
   std::cout << "sun_altitude_deg " << dl::rad_to_deg(sun.angles.altitude_rad) << "\n"
             << "sun_azimuth_deg " << dl::rad_to_deg(sun.angles.azimuth_rad) << "\n"

@@ -150,17 +150,7 @@ void write_map(const dl::Sky& sky, const Options& o, const apps::ResolvedSun& su
     const double omega = dl::kTwoPi / w * (std::sin(top) - std::sin(bottom));
     img.at(x, y) += static_cast<float>(sky.sun_normal_illuminance_lx() / omega);
   }
-  apps::RenderMetadata meta;
-  meta.sun_altitude_deg = dl::rad_to_deg(sun.angles.altitude_rad);
-  meta.sun_azimuth_deg = dl::rad_to_deg(sun.angles.azimuth_rad);
-  meta.sky_model = sky.model_name();
-  meta.zenith_luminance_cd_m2 = sky.zenith_luminance_cd_m2();
-  meta.quantity = "luminance";
-  if (sun.position) {
-    meta.time_iso8601 = o.sun.time;
-    meta.latitude_deg = o.sun.location().latitude_deg;
-    meta.longitude_deg = o.sun.location().longitude_deg;
-  }
+  apps::RenderMetadata meta = apps::sky_image_metadata(sky, sun, o.sun);
   meta.command_line = apps::command_line();
   auto attributes = meta.to_attributes();
   attributes["daylight.projection"] = "latitude-longitude: x = azimuth clockwise from north (0 at left), y = altitude +90 (top) to -90";

@@ -283,7 +283,8 @@ TEST(AnnualPipeline, ApertureGroupsEqualTheRunWithTheirPanesDimmed) {
       double sum_b = 0.0, sum_open = 0.0;
       for (std::size_t i = 0; i < n; ++i) {
         const double b = r.illuminance_blinds_lx[h * n + i], e = d.illuminance_lx[h * n + i];
-        EXPECT_NEAR(b, e, 1e-5 * e + 1e-3) << "τ " << closed_tau << " hour " << h << " sensor " << i;
+        // [lx]: float storage of the hourly values (kFloatRel) plus 1 mlx for values near 0.
+        EXPECT_NEAR(b, e, 5.0 * kFloatRel * e + 1e-3) << "τ " << closed_tau << " hour " << h << " sensor " << i;
         sum_b += b;
         sum_open += static_cast<double>(r.illuminance_lx[h * n + i]);
       }

@@ -143,6 +143,22 @@ ResolvedSun resolve_sun_at(const SunOptions& o, const dl::Instant& instant, int 
   return r;
 }
 
+RenderMetadata sky_image_metadata(const dl::Sky& sky, const ResolvedSun& sun, const SunOptions& o) {
+  RenderMetadata meta;
+  meta.sun_altitude_deg = dl::rad_to_deg(sun.angles.altitude_rad);
+  meta.sun_azimuth_deg = dl::rad_to_deg(sun.angles.azimuth_rad);
+  meta.sky_model = sky.model_name();
+  meta.zenith_luminance_cd_m2 = sky.zenith_luminance_cd_m2();
+  meta.quantity = "luminance";
+  if (sun.position) {
+    meta.time_iso8601 = o.time;
+    const dl::Location where = o.location();
+    meta.latitude_deg = where.latitude_deg;
+    meta.longitude_deg = where.longitude_deg;
+  }
+  return meta;
+}
+
 ResolvedSun resolve_sun(const SunOptions& o) {
   if (o.has_angles()) {
     if (!o.sun_altitude_deg || !o.sun_azimuth_deg)

@@ -19,6 +19,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "apps/image_io.hpp"
+
 #include "daylight/location.hpp"
 #include "daylight/sky.hpp"
 #include "daylight/sun.hpp"
@@ -87,6 +89,11 @@ struct ResolvedSun {
 ResolvedSun resolve_sun(const SunOptions& o);
 /// The solar position at `instant` for the options' place (for time series).
 ResolvedSun resolve_sun_at(const SunOptions& o, const dl::Instant& instant, int utc_offset_min);
+
+/// The metadata of an image lit by `sky` with `sun` (render, sky --exr): sun angles, sky model, zenith
+/// luminance, quantity luminance, and the time and place of `o` when the sun was computed from them; the
+/// caller adds the command line.
+RenderMetadata sky_image_metadata(const dl::Sky& sky, const ResolvedSun& sun, const SunOptions& o);
 
 /// Parses a duration: a number with a unit suffix s, min (or m), h, d — e.g. "15min", "1h", "0.5h" —
 /// into seconds; range (0, 366 d]. Throws dl::InvalidArgument naming `what`.

@@ -43,7 +43,11 @@
 //     Panes outside every group and unglazed openings have no blinds.
 //   - no groups: the scene's openings form one group, and closing it scales all the light by
 //     blinds_transmittance (E_blinds = τ E; no second transfer).
-// Unoccupied hours keep the blinds open. sDA is reported with and without blinds.
+// Unoccupied hours keep the blinds open. sDA is reported with and without blinds. Cost: the decisions
+// need every occupied sunny hour's direct sun before the hourly blocks (to know which closed states to
+// simulate), so those sun rays are traced twice — once for the decision, once in the block (split by group
+// there only where some group closes); on the corner room's year 0.09 s of ~3 s (tests/bench/annual_bench.cpp
+// section 6), each closed state's transfer ~0.6 s.
 //
 // Units: illuminance lx, irradiance W/m², angles rad, times Instant (UT + ΔT).
 
