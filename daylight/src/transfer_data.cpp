@@ -174,7 +174,8 @@ bool PatchField::consistent() const {
   const auto m = static_cast<std::uint32_t>(subdivision / group);
   const std::uint32_t count = 144u * m * m + 1u;
   for (std::size_t p = 0; p < points; ++p) {
-    if (offsets[p] > offsets[p + 1]) return false;
+    // Non-decreasing and within the values (a file's offsets may jump past the end and come back).
+    if (offsets[p] > offsets[p + 1] || offsets[p + 1] > value.size()) return false;
     for (std::size_t i = offsets[p]; i < offsets[p + 1]; ++i) {
       if (patch[i] >= count || !std::isfinite(value[i])) return false;
       if (i > offsets[p] && patch[i] <= patch[i - 1]) return false;

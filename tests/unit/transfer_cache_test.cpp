@@ -132,3 +132,26 @@ TEST(TransferCache, MergeShards) {
 }
 
 }  // namespace
+
+// PatchField::consistent, the reader's guard: offsets that jump past the stored values and come back
+// (the fuzzer's find, tests/regression/inputs/transfer_cache/patch_offsets_past_the_values.bin) are refused
+// before any value is read; a well-formed field is accepted.
+TEST(TransferCache, PatchOffsetsBeyondTheValuesAreInconsistent) {
+  dl::PatchField f;
+  f.subdivision = 1;
+  f.points = 2;
+  f.offsets = {0, 1, 2};
+  f.patch = {3, 7};
+  f.value = {0.5, 0.25};
+  EXPECT_TRUE(f.consistent());
+  f.offsets = {0, 5, 2};  // past the end, then back to value.size()
+  EXPECT_FALSE(f.consistent());
+  f.offsets = {0, 2, 1};  // decreasing
+  EXPECT_FALSE(f.consistent());
+  f.offsets = {0, 0, 0};
+  f.patch.clear();
+  f.value.clear();
+  EXPECT_TRUE(f.consistent());  // two points that see no patch
+  f.offsets = {0, 3, 0};
+  EXPECT_FALSE(f.consistent());
+}
