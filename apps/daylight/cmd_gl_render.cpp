@@ -141,6 +141,7 @@ render::gl::Camera resolve_camera(const Options& o, std::span<const float> posit
 
 struct ReferenceImage {
   render::ImageF luminance;
+  render::ImageF standard_error;  // per pixel, cd/m² (0 where the pixel sees no surface): channel "Y_se"
   double mean_relative_se = 0.0;  // of the surface pixels' L: the tracer's own noise
   std::size_t surface_pixels = 0;
   double wall_s = 0.0;
@@ -177,7 +178,7 @@ ReferenceImage reference_image(const dl::SceneGeometry& geometry, const dl::Sky&
   const dl::ReferenceResult ref =
       dl::reference_illuminance(scene, pts, dl::reference_sky(sky), rs, [&](double f) { return bar.update(f); });
   bar.finish();
-  ReferenceImage out{render::ImageF(width, height, 0.0f), 0.0, 0, ref.wall_s};
+  ReferenceImage out{render::ImageF(width, height, 0.0f), render::ImageF(width, height, 0.0f), 0.0, 0, ref.wall_s};
   const double cos_r = std::cos(sky.sun_angular_radius_rad());
   double se_sum = 0.0;
   for (std::size_t k = 0; k < hits.size(); ++k) {
@@ -193,6 +194,8 @@ ReferenceImage reference_image(const dl::SceneGeometry& geometry, const dl::Sky&
         se += f * ref.standard_error_lx[slot];
       }
       L = h.pane_transmittance * E / dl::kPi;
+      out.standard_error.at(static_cast<int>(k % static_cast<std::size_t>(width)), static_cast<int>(k / static_cast<std::size_t>(width))) =
+          static_cast<float>(h.pane_transmittance * se / dl::kPi);
       if (E > 0.0) {
         se_sum += se / E;
         ++out.surface_pixels;
@@ -211,8 +214,13 @@ ReferenceImage reference_image(const dl::SceneGeometry& geometry, const dl::Sky&
 }
 
 // `--compare REF.exr`: relative luminance error e = L/L_ref − 1 over the pixels that see a surface with
-// L_ref > 0 (sky and window pixels excluded), overall and per material; pixels above 1.5 × the reference
-// counted; optionally a false-colour map of L/L_ref (0.5 … 1.5; excluded pixels grey).
+// L_ref > 0 (sky and window pixels excluded), overall, per material and over the wall junctions (pixels
+// within 2 px of a pixel that sees a surface of another orientation, n·n' < 0.9, less than 0.25 m away:
+// the corners where per-vertex light leaks show); pixels above 1.5 × the reference counted; optionally a
+// false-colour map of L/L_ref (0.5 … 1.5; excluded pixels grey).
+// The reference's own noise adds to the RMS: with σ = SE/L_ref per pixel (the EXR's Y_se channel),
+// E[e²] ≈ (L/L_true − 1)² + (L/L_ref)² σ² to first order in σ, so "RMS less ref. noise" is
+// √max(0, mean e² − mean (L/L_ref)² σ²), meaningful while σ ≪ 1 (printed beside it).
 void compare_to_reference(const render::ImageF& L, const std::string& ref_path, const apps::Mesh& mesh,
                           const render::gl::Camera& camera, const std::string& png, int threads) {
   const apps::ExrImage ref = apps::read_exr(ref_path);
@@ -221,50 +229,82 @@ void compare_to_reference(const render::ImageF& L, const std::string& ref_path, 
     throw dl::InvalidArgument("--compare " + ref_path + ": " + std::to_string(ref.width) + " x " +
                               std::to_string(ref.height) + " px, this render is " + std::to_string(L.width()) + " x " +
                               std::to_string(L.height()) + " (give the same --width/--height and camera)");
+  const auto se_channel = ref.extra.find("Y_se");
+  const render::ImageF* se = se_channel == ref.extra.end() ? nullptr : &se_channel->second;
   const dl::SceneGeometry g = mesh.geometry();
   const dl::RayScene scene(g);
-  const auto dirs = pixel_directions(camera, L.width(), L.height());
+  const int w = L.width(), h = L.height();
+  const auto dirs = pixel_directions(camera, w, h);
   const auto hits = dl::trace_view_rays(scene, std::vector<dl::Vec3>(dirs.size(), camera.position), dirs, threads);
+  auto hit_at = [&](int x, int y) -> const dl::ViewHit& {
+    return hits[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)];
+  };
+  auto junction = [&](int x, int y) {
+    constexpr int kRadiusPx = 2;
+    const dl::ViewHit& c = hit_at(x, y);
+    for (int dy = -kRadiusPx; dy <= kRadiusPx; ++dy)
+      for (int dx = -kRadiusPx; dx <= kRadiusPx; ++dx) {
+        const int nx = x + dx, ny = y + dy;
+        if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
+        const dl::ViewHit& o = hit_at(nx, ny);
+        if (o.triangle >= 0 && glm::dot(o.normal, c.normal) < 0.9 && glm::length(o.position - c.position) < 0.25)
+          return true;
+      }
+    return false;
+  };
   struct Acc {
     std::size_t n = 0, above = 0;
-    double sum = 0.0, sum_abs = 0.0, sum_sq = 0.0, max_ratio = 0.0;
+    double sum = 0.0, sum_abs = 0.0, sum_sq = 0.0, sum_noise = 0.0, sum_sigma = 0.0, max_ratio = 0.0;
   };
   std::map<std::string, Acc> by_material;
-  Acc all;
-  render::ImageF ratio(L.width(), L.height(), -1.0f);  // below the scale: the no-data grey
-  for (std::size_t k = 0; k < hits.size(); ++k) {
-    const int x = static_cast<int>(k % static_cast<std::size_t>(L.width()));
-    const int y = static_cast<int>(k / static_cast<std::size_t>(L.width()));
-    const double r = ref.Y->at(x, y), v = L.at(x, y);
-    if (hits[k].triangle < 0 || !(r > 0.0)) continue;
-    const auto t = static_cast<std::size_t>(hits[k].triangle);
-    const int m = t < mesh.triangle_material.size() ? mesh.triangle_material[t] : -1;
-    const std::string name =
-        m >= 0 && static_cast<std::size_t>(m) < mesh.materials.size() ? mesh.materials[static_cast<std::size_t>(m)].name : "(none)";
-    const double e = v / r - 1.0;
-    ratio.at(x, y) = static_cast<float>(v / r);
-    for (Acc* a : {&all, &by_material[name]}) {
-      ++a->n;
-      a->sum += e;
-      a->sum_abs += std::abs(e);
-      a->sum_sq += e * e;
-      a->max_ratio = std::max(a->max_ratio, v / r);
-      a->above += v > 1.5 * r ? 1 : 0;
+  Acc all, junctions;
+  render::ImageF ratio(w, h, -1.0f);  // below the scale: the no-data grey
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const double r = ref.Y->at(x, y), v = L.at(x, y);
+      const dl::ViewHit& hit = hit_at(x, y);
+      if (hit.triangle < 0 || !(r > 0.0)) continue;
+      const auto t = static_cast<std::size_t>(hit.triangle);
+      const int m = t < mesh.triangle_material.size() ? mesh.triangle_material[t] : -1;
+      const std::string name = m >= 0 && static_cast<std::size_t>(m) < mesh.materials.size()
+                                   ? mesh.materials[static_cast<std::size_t>(m)].name
+                                   : "(none)";
+      const double e = v / r - 1.0, sigma = se ? static_cast<double>(se->at(x, y)) / r : 0.0;
+      ratio.at(x, y) = static_cast<float>(v / r);
+      std::vector<Acc*> sets{&all, &by_material[name]};
+      if (junction(x, y)) sets.push_back(&junctions);
+      for (Acc* a : sets) {
+        ++a->n;
+        a->sum += e;
+        a->sum_abs += std::abs(e);
+        a->sum_sq += e * e;
+        a->sum_noise += (v / r) * (v / r) * sigma * sigma;
+        a->sum_sigma += sigma;
+        a->max_ratio = std::max(a->max_ratio, v / r);
+        a->above += v > 1.5 * r ? 1 : 0;
+      }
     }
-  }
   if (all.n == 0) throw dl::InvalidArgument("--compare " + ref_path + ": no pixel sees a surface lit in the reference");
-  auto row = [](const std::string& what, const Acc& a) {
+  auto row = [se](const std::string& what, const Acc& a) {
+    if (a.n == 0) return;
     const double n = static_cast<double>(a.n);
-    std::printf("| %s | %zu | %+.2f | %.2f | %.2f | %.2f | %zu |\n", what.c_str(), a.n, 100.0 * a.sum / n,
-                100.0 * a.sum_abs / n, 100.0 * std::sqrt(a.sum_sq / n), a.max_ratio, a.above);
+    char denoised[32] = "n/a", sigma[32] = "n/a";
+    if (se) {
+      std::snprintf(denoised, sizeof denoised, "%.2f", 100.0 * std::sqrt(std::max(0.0, (a.sum_sq - a.sum_noise) / n)));
+      std::snprintf(sigma, sizeof sigma, "%.2f", 100.0 * a.sum_sigma / n);
+    }
+    std::printf("| %s | %zu | %+.2f | %.2f | %.2f | %s | %s | %.2f | %zu |\n", what.c_str(), a.n, 100.0 * a.sum / n,
+                100.0 * a.sum_abs / n, 100.0 * std::sqrt(a.sum_sq / n), denoised, sigma, a.max_ratio, a.above);
   };
-  const auto se = ref.attributes.find("daylight.reference_mean_relative_se");
+  const auto mean_se = ref.attributes.find("daylight.reference_mean_relative_se");
   std::printf("compare %s (reference mean relative SE per pixel: %s)\n", ref_path.c_str(),
-              se == ref.attributes.end() ? "not recorded" : se->second.c_str());
-  std::printf("| surface | pixels | bias [%%] | mean abs. [%%] | RMS [%%] | max L/L_ref | pixels > 1.5 x ref |\n"
-              "|---|---:|---:|---:|---:|---:|---:|\n");
+              mean_se == ref.attributes.end() ? "not recorded" : mean_se->second.c_str());
+  std::printf("| surface | pixels | bias [%%] | mean abs. [%%] | RMS [%%] | RMS less ref. noise [%%] | ref. SE [%%] | "
+              "max L/L_ref | pixels > 1.5 x ref |\n"
+              "|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   row("all", all);
   for (const auto& [name, a] : by_material) row(name, a);
+  row("junctions", junctions);
   std::fflush(stdout);
   if (!png.empty()) {
     render::FalseColourSpec fc;
@@ -301,7 +341,7 @@ int run_reference(const Options& o, const dl::Sky& sky, const apps::ResolvedSun&
                                     std::to_string(o.paths) + " paths x " + std::to_string(o.reference_bounces) +
                                     " reflections per surface pixel";
   attributes["daylight.reference_mean_relative_se"] = std::to_string(ref.mean_relative_se);
-  if (!o.exr.empty()) apps::write_exr(o.exr, &ref.luminance, &rgb, attributes);
+  if (!o.exr.empty()) apps::write_exr(o.exr, &ref.luminance, &rgb, attributes, {{"Y_se", &ref.standard_error}});
   if (!o.png.empty()) {
     render::Image8 image;
     if (o.false_colour) {

@@ -17,9 +17,12 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -39,10 +42,13 @@ namespace apps::glprt {
 struct PrtSceneOptions : apps::SceneFrameOptions {
   bool quiet = false;             ///< no scene summary or warnings on stderr
   int bands = 4;                  ///< [1, 8]
-  int rays = 128;                 ///< transfer rays per vertex, [16, 65536]
-  int bounces = 1;                ///< [0, 8]
-  double max_edge_m = 0.0;        ///< 0 = no refinement, else (0, 1000] m
-  int sun_bounce_rays = 32;       ///< 0 = no sun interreflection, else [8, 4096]
+  int rays = 256;                 ///< transfer rays per vertex, [16, 65536]
+  int bounces = 8;                ///< [0, 8]
+  /// "auto" (refine_within: 0.25 m, doubled until within max_triangles), "0" (no refinement; T-junctions
+  /// are still split) or metres in [0.001, 1000]
+  std::string max_edge = "auto";
+  int max_triangles = 200000;     ///< --max-edge auto's budget of rendered triangles, [1, 1e8]
+  int sun_bounce_rays = 128;      ///< 0 = no sun interreflection, else [8, 4096]
   int sun_disc_samples = 1;       ///< per-vertex sun visibility rays, [1, 256]
   int threads = 0;
   std::string back_sides = "traced";  ///< traced | front (file comment)
@@ -52,8 +58,11 @@ struct PrtSceneOptions : apps::SceneFrameOptions {
     app.add_option("--bands", bands, "SH bands of sky and transfer (bands² coefficients), [1, 8]")->capture_default_str();
     app.add_option("--rays", rays, "Transfer rays per vertex, [16, 65536]")->capture_default_str();
     app.add_option("--bounces", bounces, "Interreflection bounces in the transfer, [0, 8]")->capture_default_str();
-    app.add_option("--max-edge", max_edge_m,
-                   "Refine triangles longer than this for per-vertex lighting [m], 0 = off, (0, 1000]")
+    app.add_option("--max-edge", max_edge,
+                   "Refine triangles longer than this for per-vertex lighting [m], [0.001, 1000]; 0 = off; auto = "
+                   "0.25 m, doubled until the mesh fits --max-triangles")
+        ->capture_default_str();
+    app.add_option("--max-triangles", max_triangles, "Triangle budget of --max-edge auto, [1, 1e8]")
         ->capture_default_str();
     app.add_option("--sun-bounce-rays", sun_bounce_rays,
                    "Gather rays per vertex for the sun's interreflected light, 0 = off, [8, 4096]")
@@ -69,12 +78,29 @@ struct PrtSceneOptions : apps::SceneFrameOptions {
         ->capture_default_str();
   }
 
+  /// --max-edge in metres: 0 = off, −1 = auto; throws InvalidArgument for anything else.
+  double max_edge_m() const {
+    if (max_edge == "auto") return -1.0;
+    double v = 0.0;
+    std::size_t used = 0;
+    try {
+      v = std::stod(max_edge, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != max_edge.size())
+      throw dl::InvalidArgument("--max-edge = '" + max_edge + "' (valid: auto, 0, or metres in [0.001, 1000])");
+    if (v != 0.0) dl::require_in_range("--max-edge", v, 1e-3, 1000.0, "m");
+    return v;
+  }
+
   void validate() const {
     apps::SceneFrameOptions::validate();
     dl::require_in_range("--bands", bands, 1, 8);
     dl::require_in_range("--rays", rays, 16, 65536);
     dl::require_in_range("--bounces", bounces, 0, 8);
-    if (max_edge_m != 0.0) dl::require_in_range("--max-edge", max_edge_m, 1e-3, 1000.0, "m");
+    max_edge_m();
+    dl::require_in_range("--max-triangles", max_triangles, 1, 100'000'000);
     if (sun_bounce_rays != 0) dl::require_in_range("--sun-bounce-rays", sun_bounce_rays, 8, 4096);
     dl::require_in_range("--sun-disc-samples", sun_disc_samples, 1, 256);
     dl::require_in_range("--threads", threads, 0, 1024);
@@ -98,6 +124,7 @@ class PrtScene {
   std::vector<std::int32_t> triangle_pane;   // per triangle (indices / 3): pane, −1 opaque; empty without panes
   std::string summary;                           // one line: triangles, vertices, transfer statistics
   double precompute_wall_s = 0.0;
+  double refined_edge_m = 0.0;                   // the refinement's longest edge (∞: none)
 
   /// direct_only: the transfer without interreflection (needs prepare(..., with_direct = true)).
   render::gl::SceneBuffers buffers(bool direct_only = false) const {
@@ -130,14 +157,17 @@ class PrtScene {
     const apps::Mesh mesh = o.load(&report);
     o.print_summary(mesh, report, o.quiet);
     dl::SceneGeometry g = mesh.geometry();
-    if (o.max_edge_m > 0.0) g = conforming_refine(g, o.max_edge_m);
+    const double max_edge_m = o.max_edge_m();
+    if (max_edge_m < 0.0) {
+      g = refine_within(g, static_cast<std::size_t>(o.max_triangles), refined_edge_m);
+    } else {
+      refined_edge_m = max_edge_m > 0.0 ? max_edge_m : std::numeric_limits<double>::infinity();
+      g = conforming_refine(g, refined_edge_m);
+    }
     g = split_by_reflectance(g);
     m_scene = std::make_unique<dl::RayScene>(g);
     const std::size_t nv = g.positions.size();
-    m_points.resize(nv);
-    for (std::size_t v = 0; v < nv; ++v) m_points[v] = {g.positions[v], g.normals[v]};
-    m_back_points.clear();
-    if (o.back_sides == "traced") m_back_points = back_side_points(*m_scene);
+    side_points(*m_scene, o.back_sides == "traced", m_points, m_back_points);
 
     dl::TransferSettings ts;
     ts.bands = o.bands;
@@ -203,19 +233,32 @@ class PrtScene {
     precompute_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     summary = std::to_string(report.triangles_read) + " triangles read, " + std::to_string(g.triangles.size()) +
               " rendered (" + std::to_string(std::count_if(triangle_pane.begin(), triangle_pane.end(), [](std::int32_t p) { return p >= 0; })) +
-              " panes), " + std::to_string(nv) + " vertices" + (back ? " (both sides)" : "") + "; transfer: " + tr.stats.summary();
+              " panes; " + (std::isinf(refined_edge_m) ? std::string("not refined") : "edges <= " + dl::format_value(refined_edge_m) + " m") +
+              "), " + std::to_string(nv) + " vertices" + (back ? " (both sides)" : "") + "; transfer: " + tr.stats.summary();
   }
 
   bool has_bounce() const { return m_bounce != nullptr; }
 
-  // Refinement without T-junctions (dl::refine_geometry subdivides each triangle m × m with its own m, so
-  // neighbours of different size meet with different vertex counts and the rasteriser can leave cracks):
-  // an edge is bisected at its midpoint exactly when it is longer than max_edge_m, a decision that depends
-  // on the edge alone, so both triangles sharing an edge split it identically.
-  // Per triangle: no long edge → keep; otherwise bisect the longest edge (toward the opposite corner)
-  // and repeat on both halves. Midpoint normals: normalised mean of the endpoint normals. Panes are split
-  // like the rest (they carry no vertex state, but a pane left whole beside a split wall would leave a crack).
-  static dl::SceneGeometry conforming_refine(const dl::SceneGeometry& g, double max_edge_m) {
+  // Refinement without T-junctions, in two steps per input triangle.
+  // 1. T-junctions of the input: a vertex of another triangle that lies inside one of this triangle's
+  //    edges (two zero-thickness walls meeting at a corner, one of them cut by a window, share the corner
+  //    line with different vertices) splits the triangle there — recursively, toward the opposite corner —
+  //    so that both sides of every edge end up with the same end points. The rasteriser otherwise leaves
+  //    sub-pixel cracks along such lines through which the sunlit outside shows (single bright pixels along
+  //    the wall corners; references/render_accuracy.md). "Inside": within 1e-7 × the scene's extent of the
+  //    segment and not at its ends; the T-vertex keeps its exact position, its normal is interpolated along
+  //    the edge. Candidates come from a hash grid of the vertex positions (cells of extent/512).
+  // 2. Conforming bisection (dl::refine_geometry subdivides each triangle m × m with its own m, so neighbours
+  //    of different size meet with different vertex counts): an edge is bisected at its midpoint exactly
+  //    when it is longer than max_edge_m, a decision that depends on the edge alone, so both triangles
+  //    sharing an edge split it identically. Per triangle: no long edge → keep; otherwise bisect the longest
+  //    edge (toward the opposite corner) and repeat on both halves. Midpoint normals: normalised mean of the
+  //    endpoint normals.
+  // Panes are split like the rest (they carry no vertex state, but a pane left whole beside a split wall
+  // would leave a crack). max_edge_m = ∞: step 1 only. Returns nullopt once more than max_triangles would
+  // be written (the caller's budget).
+  static std::optional<dl::SceneGeometry> conforming_refine(const dl::SceneGeometry& g, double max_edge_m,
+                                                            std::size_t max_triangles) {
     struct Key {
       double v[6];
       bool operator==(const Key& o) const { return std::equal(v, v + 6, o.v); }
@@ -229,6 +272,7 @@ class PrtScene {
     };
     dl::SceneGeometry out;
     out.glazings = g.glazings;
+    if (g.triangles.empty()) return out;
     std::unordered_map<Key, std::uint32_t, KeyHash> index;
     auto vertex = [&](const dl::Vec3& p, const dl::Vec3& n) {
       const Key key{{p.x, p.y, p.z, n.x, n.y, n.z}};
@@ -239,15 +283,83 @@ class PrtScene {
       }
       return it->second;
     };
+    // The hash grid of distinct vertex positions (step 1).
+    dl::Vec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
+    for (const auto& p : g.positions) {
+      lo = glm::min(lo, p);
+      hi = glm::max(hi, p);
+    }
+    const double extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z, 1e-9});
+    const double cell = extent / 512.0, tol = 1e-7 * extent;
+    auto cell_key = [&](const dl::Vec3& p, int dx, int dy, int dz) {
+      const auto c = [&](double v, double l, int d) { return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor((v - l) / cell)) + d + 1) & 0x1fffffu; };
+      return c(p.x, lo.x, dx) | c(p.y, lo.y, dy) << 21 | c(p.z, lo.z, dz) << 42;
+    };
+    std::unordered_map<std::uint64_t, std::vector<dl::Vec3>> grid;
+    for (const auto& p : g.positions) {
+      auto& bucket = grid[cell_key(p, 0, 0, 0)];
+      if (std::find(bucket.begin(), bucket.end(), p) == bucket.end()) bucket.push_back(p);
+    }
+    // Parameter t ∈ (0, 1) of p strictly inside segment ab, or −1.
+    auto inside = [&](const dl::Vec3& p, const dl::Vec3& a, const dl::Vec3& b) {
+      const dl::Vec3 ab = b - a;
+      const double len = glm::length(ab);
+      if (!(len > 2.0 * tol)) return -1.0;
+      const double along = glm::dot(p - a, ab) / len;
+      if (along <= tol || along >= len - tol) return -1.0;
+      if (glm::length(p - a - (along / len) * ab) > tol) return -1.0;
+      return along / len;
+    };
+    auto t_points_of = [&](const dl::Vec3& a, const dl::Vec3& b, std::vector<dl::Vec3>& found) {
+      const double len = glm::length(b - a);
+      const int steps = static_cast<int>(std::ceil(len / cell));
+      for (int k = 0; k <= steps; ++k) {
+        const dl::Vec3 q = a + (steps > 0 ? static_cast<double>(k) / steps : 0.0) * (b - a);
+        for (int dz = -1; dz <= 1; ++dz)
+          for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx) {
+              const auto it = grid.find(cell_key(q, dx, dy, dz));
+              if (it == grid.end()) continue;
+              for (const dl::Vec3& p : it->second)
+                if (inside(p, a, b) > 0.0 && std::find(found.begin(), found.end(), p) == found.end()) found.push_back(p);
+            }
+      }
+    };
     struct Corner {
       dl::Vec3 p, n;
     };
-    std::vector<std::array<Corner, 3>> stack;
+    std::vector<std::array<Corner, 3>> t_stack, stack;
+    std::vector<dl::Vec3> candidates;
     for (std::size_t t = 0; t < g.triangles.size(); ++t) {
       const auto& tri = g.triangles[t];
-      stack.push_back({Corner{g.positions[tri[0]], g.normals[tri[0]]}, Corner{g.positions[tri[1]], g.normals[tri[1]]},
-                       Corner{g.positions[tri[2]], g.normals[tri[2]]}});
-      while (!stack.empty()) {
+      const std::array<Corner, 3> whole{Corner{g.positions[tri[0]], g.normals[tri[0]]},
+                                        Corner{g.positions[tri[1]], g.normals[tri[1]]},
+                                        Corner{g.positions[tri[2]], g.normals[tri[2]]}};
+      candidates.clear();
+      for (int e = 0; e < 3; ++e)
+        t_points_of(whole[static_cast<std::size_t>(e)].p, whole[static_cast<std::size_t>((e + 1) % 3)].p, candidates);
+      t_stack.push_back(whole);
+      while (!t_stack.empty()) {  // step 1: split at the T-vertices
+        const std::array<Corner, 3> c = t_stack.back();
+        t_stack.pop_back();
+        bool split = false;
+        for (int e = 0; e < 3 && !split; ++e) {
+          const Corner& a = c[static_cast<std::size_t>(e)];
+          const Corner& b = c[static_cast<std::size_t>((e + 1) % 3)];
+          const Corner& o = c[static_cast<std::size_t>((e + 2) % 3)];
+          for (const dl::Vec3& p : candidates) {
+            const double u = inside(p, a.p, b.p);
+            if (u < 0.0) continue;
+            const Corner m{p, glm::normalize((1.0 - u) * a.n + u * b.n)};
+            t_stack.push_back({a, m, o});
+            t_stack.push_back({m, b, o});
+            split = true;
+            break;
+          }
+        }
+        if (!split) stack.push_back(c);
+      }
+      while (!stack.empty()) {  // step 2: conforming bisection
         const std::array<Corner, 3> c = stack.back();
         stack.pop_back();
         int longest = -1;
@@ -260,6 +372,7 @@ class PrtScene {
           }
         }
         if (longest < 0) {
+          if (out.triangles.size() >= max_triangles) return std::nullopt;
           out.triangles.push_back({vertex(c[0].p, c[0].n), vertex(c[1].p, c[1].n), vertex(c[2].p, c[2].n)});
           out.triangle_reflectance.push_back(g.triangle_reflectance[t]);
           if (!g.triangle_glazing.empty()) out.triangle_glazing.push_back(g.triangle_glazing[t]);
@@ -278,7 +391,20 @@ class PrtScene {
     }
     return out;
   }
+  /// Without a budget.
+  static dl::SceneGeometry conforming_refine(const dl::SceneGeometry& g, double max_edge_m) {
+    return *conforming_refine(g, max_edge_m, std::numeric_limits<std::size_t>::max());
+  }
 
+  /// --max-edge auto: the first of 0.25, 0.5, 1, … m whose refinement stays within max_triangles (if even
+  /// the T-junction split alone exceeds it, that split alone). Fills the edge chosen (∞ for none).
+  static dl::SceneGeometry refine_within(const dl::SceneGeometry& g, std::size_t max_triangles, double& edge_m) {
+    for (edge_m = kAutoMaxEdgeStart_m; edge_m <= 1e6; edge_m *= 2.0)
+      if (auto r = conforming_refine(g, edge_m, max_triangles)) return std::move(*r);
+    edge_m = std::numeric_limits<double>::infinity();
+    return conforming_refine(g, edge_m);
+  }
+  static constexpr double kAutoMaxEdgeStart_m = 0.25;
 
   /// Per-vertex sun visibility and interreflected sun (per lux of E_vn) for this sky's sun; zeros without
   /// a sun. `visibility` / `bounce` select what is recomputed.
@@ -347,10 +473,13 @@ class PrtScene {
     return std::vector<float>(values.begin(), values.end());
   }
 
-  // The back side of every vertex: normal −n, moved by the ray offset ε toward the centroids of its opaque
-  // triangles in the tangent plane (as compute_transfer moves the vertices' own origins: a vertex on the
-  // corner of a zero-thickness wall then starts inside the corner, not on the other wall's plane).
-  static std::vector<dl::SamplePoint> back_side_points(const dl::RayScene& scene) {
+  // Both sides of every vertex as gather and sun-ray points: normal n (front) and −n (back), each moved
+  // by the ray offset ε toward the centroids of its opaque triangles in the tangent plane (as
+  // compute_transfer moves the vertices' own origins). Without the move, a vertex on the junction of a
+  // ceiling and a zero-thickness wall starts on the wall's plane, and its rays toward the wall leak through
+  // it (the sunlit outside face then lit the inside corner 10× too bright: references/render_accuracy.md).
+  static void side_points(const dl::RayScene& scene, bool with_back, std::vector<dl::SamplePoint>& front,
+                          std::vector<dl::SamplePoint>& back) {
     const dl::SceneGeometry& g = scene.geometry();
     const std::size_t nv = g.positions.size();
     std::vector<dl::Vec3> toward(nv, dl::Vec3(0.0));
@@ -360,15 +489,17 @@ class PrtScene {
       const dl::Vec3 c = (g.positions[tri[0]] + g.positions[tri[1]] + g.positions[tri[2]]) / 3.0;
       for (std::uint32_t v : tri) toward[v] += c - g.positions[v];
     }
-    std::vector<dl::SamplePoint> out(nv);
+    front.resize(nv);
+    back.resize(with_back ? nv : 0);
     for (std::size_t v = 0; v < nv; ++v) {
       const dl::Vec3 n = glm::normalize(g.normals[v]);
       dl::Vec3 tangent = toward[v] - glm::dot(toward[v], n) * n;
       const double len = glm::length(tangent);
       tangent = len > 0.0 ? tangent / len : dl::Vec3(0.0);
-      out[v] = {g.positions[v] + scene.ray_epsilon_m() * tangent, -n};
+      const dl::Vec3 p = g.positions[v] + scene.ray_epsilon_m() * tangent;
+      front[v] = {p, n};
+      if (with_back) back[v] = {p, -n};
     }
-    return out;
   }
 
   PrtSceneOptions m_options;

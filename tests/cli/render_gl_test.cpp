@@ -155,6 +155,9 @@ TEST(RenderCli, ReferenceImageReadsTheAnalyticOpenGroundAndComparesThePrtRender)
   EXPECT_GT(se, 0.0);
   EXPECT_LT(se, 0.01);
   EXPECT_NEAR(img.Y->at(16, 16), expected, std::min(0.03, 4.0 * se) * expected);
+  ASSERT_EQ(img.extra.count("Y_se"), 1u);  // the per-pixel standard error, cd/m²
+  EXPECT_GT(img.extra.at("Y_se").at(16, 16), 0.0f);
+  EXPECT_LT(img.extra.at("Y_se").at(16, 16), 0.01f * img.Y->at(16, 16));
   EXPECT_TRUE(fs::exists(dir / "ref.png"));
 
   const Result r = run(view + "--rays 64 --bounces 0 --sun-bounce-rays 0 --exr " + (dir / "prt.exr").string() +
@@ -163,7 +166,7 @@ TEST(RenderCli, ReferenceImageReadsTheAnalyticOpenGroundAndComparesThePrtRender)
   ASSERT_EQ(r.status, 0) << r.err;
   const auto at = r.out.find("| all | 1024 | ");
   ASSERT_NE(at, std::string::npos) << r.out;
-  // | all | pixels | bias | mean abs | RMS | max ratio | above 1.5 |
+  // | all | pixels | bias | mean abs | RMS | RMS less ref. noise | ref. SE | max ratio | above 1.5 |
   std::istringstream row(r.out.substr(at + 14));
   double bias = 0.0, mean_abs = 0.0;
   char bar = 0;
@@ -171,6 +174,7 @@ TEST(RenderCli, ReferenceImageReadsTheAnalyticOpenGroundAndComparesThePrtRender)
   EXPECT_LT(std::abs(bias), 3.0) << r.out;
   EXPECT_LT(mean_abs, 3.0) << r.out;
   EXPECT_NE(r.out.find("| ground |"), std::string::npos) << r.out;  // per material
+  EXPECT_EQ(r.out.find("n/a"), std::string::npos) << r.out;          // the noise correction from Y_se
   EXPECT_TRUE(fs::exists(dir / "error.png"));
   const Result bad = run(view + "--exr " + (dir / "x.exr").string() + " --compare " + (dir / "missing.exr").string());
   EXPECT_EQ(bad.status, 2);

@@ -105,6 +105,23 @@ TEST_F(ImageIo, ExrSingleChannelSets) {
   EXPECT_EQ(*c.rgb, rgb);
 }
 
+TEST_F(ImageIo, ExrExtraChannelsRoundTrip) {
+  const ImageF Y = luminance_ramp(8, 5);
+  ImageF se(8, 5, 0.0f);
+  for (int y = 0; y < 5; ++y)
+    for (int x = 0; x < 8; ++x) se.at(x, y) = 0.25f * static_cast<float>(x * y + 1);
+  apps::write_exr(m_dir / "se.exr", &Y, nullptr, {}, {{"Y_se", &se}});
+  const apps::ExrImage back = apps::read_exr(m_dir / "se.exr");
+  ASSERT_EQ(back.extra.size(), 1u);
+  EXPECT_EQ(back.extra.at("Y_se"), se);
+  EXPECT_EQ(*back.Y, Y);
+  const ImageF small(4, 4);
+  EXPECT_THROW(apps::write_exr(m_dir / "b.exr", &Y, nullptr, {}, {{"Y_se", &small}}), dl::InvalidArgument);
+  EXPECT_THROW(apps::write_exr(m_dir / "b.exr", &Y, nullptr, {}, {{"R", &se}}), dl::InvalidArgument);
+  EXPECT_THROW(apps::write_exr(m_dir / "b.exr", &Y, nullptr, {}, {{"Y_se", nullptr}}), dl::InvalidArgument);
+  EXPECT_FALSE(fs::exists(m_dir / "b.exr"));
+}
+
 TEST_F(ImageIo, ExrRejectsBadInput) {
   const ImageF Y(4, 4);
   const ImageRgbF rgb(5, 4);

@@ -10,7 +10,9 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
+#include <tuple>
 #include <utility>
 
 #include <gtest/gtest.h>
@@ -66,6 +68,77 @@ TEST(ConformingRefine, ClosedMeshStaysWatertightWithShortEdges) {
   EXPECT_EQ(r.triangle_reflectance.size(), r.triangles.size());
 }
 
+// A closed 4 × 6 × 3 box whose y = 0 face is cut into three strips (z 0–0.9, 0.9–2.4, 2.4–3, as a wall
+// around a window band): the strips' corners lie inside the vertical edges of the x = 0 and x = 4 faces —
+// T-junctions of the input, where the rasteriser leaves cracks. After the refinement (none, or 0.37 m)
+// every edge has exactly two triangles again and the area is kept.
+dl::SceneGeometry box_with_t_junctions() {
+  dl::SceneGeometry g;
+  auto quad = [&](Vec3 a, Vec3 b, Vec3 c, Vec3 d) {
+    const Vec3 n = glm::normalize(glm::cross(b - a, c - a));
+    const auto base = static_cast<std::uint32_t>(g.positions.size());
+    for (const Vec3& p : {a, b, c, d}) {
+      g.positions.push_back(p);
+      g.normals.push_back(n);
+    }
+    g.triangles.push_back({base, base + 1, base + 2});
+    g.triangles.push_back({base, base + 2, base + 3});
+    g.triangle_reflectance.insert(g.triangle_reflectance.end(), 2, 0.5);
+  };
+  const double X = 4, Y = 6, Z = 3;
+  quad({0, 0, 0}, {0, Y, 0}, {X, Y, 0}, {X, 0, 0});  // floor
+  quad({0, 0, Z}, {X, 0, Z}, {X, Y, Z}, {0, Y, Z});  // ceiling
+  quad({0, Y, 0}, {0, Y, Z}, {X, Y, Z}, {X, Y, 0});  // back
+  quad({0, 0, 0}, {0, 0, Z}, {0, Y, Z}, {0, Y, 0});  // x = 0
+  quad({X, 0, 0}, {X, Y, 0}, {X, Y, Z}, {X, 0, Z});  // x = 4
+  for (const auto& [z0, z1] : {std::pair{0.0, 0.9}, std::pair{0.9, 2.4}, std::pair{2.4, 3.0}})
+    quad({0, 0, z0}, {X, 0, z0}, {X, 0, z1}, {0, 0, z1});  // y = 0, in three strips
+  return g;
+}
+
+std::map<std::pair<std::tuple<double, double, double>, std::tuple<double, double, double>>, int> edge_counts(
+    const dl::SceneGeometry& r) {
+  using P = std::tuple<double, double, double>;
+  std::map<std::pair<P, P>, int> edges;
+  for (const auto& t : r.triangles)
+    for (int e = 0; e < 3; ++e) {
+      const Vec3 a = r.positions[t[static_cast<std::size_t>(e)]], b = r.positions[t[static_cast<std::size_t>((e + 1) % 3)]];
+      P pa{a.x, a.y, a.z}, pb{b.x, b.y, b.z};
+      if (pb < pa) std::swap(pa, pb);
+      ++edges[{pa, pb}];
+    }
+  return edges;
+}
+
+TEST(ConformingRefine, InputTJunctionsAreSplit) {
+  const dl::SceneGeometry g = box_with_t_junctions();
+  int unmatched = 0;
+  for (const auto& [edge, count] : edge_counts(g)) unmatched += count != 2;
+  EXPECT_GT(unmatched, 0);  // the input has T-junctions
+  for (double edge_m : {std::numeric_limits<double>::infinity(), 0.37}) {
+    const dl::SceneGeometry r = apps::glprt::PrtScene::conforming_refine(g, edge_m);
+    EXPECT_NEAR(area(r), area(g), 1e-9 * area(g)) << edge_m;
+    for (const auto& [edge, count] : edge_counts(r)) ASSERT_EQ(count, 2) << "a T-junction left at max edge " << edge_m;
+  }
+  // The budget: exactly the 0.5 m mesh's triangles → 0.25 m is over it, 0.5 m is chosen.
+  const std::size_t budget = apps::glprt::PrtScene::conforming_refine(g, 0.5).triangles.size();
+  EXPECT_GT(apps::glprt::PrtScene::conforming_refine(g, 0.25).triangles.size(), budget);
+  EXPECT_FALSE(apps::glprt::PrtScene::conforming_refine(g, 0.25, budget).has_value());
+  double edge_m = 0.0;
+  const dl::SceneGeometry r = apps::glprt::PrtScene::refine_within(g, budget, edge_m);
+  EXPECT_EQ(edge_m, 0.5);
+  EXPECT_EQ(r.triangles.size(), budget);
+  apps::glprt::PrtScene::refine_within(g, 10, edge_m);  // even the T-junction split alone is over 10
+  EXPECT_TRUE(std::isinf(edge_m));
+  apps::glprt::PrtSceneOptions o;
+  for (const char* bad : {"-1", "abc", "0.25m", "1e9", ""}) {
+    o.max_edge = bad;
+    EXPECT_THROW(o.max_edge_m(), dl::InvalidArgument) << bad;
+  }
+  o.max_edge = "0";
+  EXPECT_EQ(o.max_edge_m(), 0.0);
+}
+
 TEST(ConformingRefine, PanesStayPanes) {
   dl::SceneGeometry g = tetrahedron();
   g.glazings = {dl::Glazing{dl::GlazingModel::Neutral, 0.5, 1.52}};
@@ -98,6 +171,7 @@ TEST(PrtScene, PanesReachTheTransferAndBackSidesGetTheirOwn) {
   o.rays = 1024;
   o.bounces = 0;
   o.sun_bounce_rays = 0;
+  o.max_edge = "0";  // the two pane triangles stay two
   apps::glprt::PrtScene scene;
   scene.prepare(o);
   std::filesystem::remove_all(dir);

@@ -50,7 +50,7 @@ ImageAttributes RenderMetadata::to_attributes() const {
 }
 
 void write_exr(const fs::path& path, const render::ImageF* Y, const render::ImageRgbF* rgb,
-               const ImageAttributes& attributes) {
+               const ImageAttributes& attributes, const std::vector<ExrChannel>& extra) {
   if (Y == nullptr && rgb == nullptr)
     throw dl::InvalidArgument("EXR '" + path.string() + "': nothing to write (no Y and no RGB image)");
   const int w = Y ? Y->width() : rgb->width();
@@ -63,6 +63,13 @@ void write_exr(const fs::path& path, const render::ImageF* Y, const render::Imag
     throw dl::InvalidArgument("EXR '" + path.string() + "': image size " + std::to_string(w) + "x" +
                               std::to_string(h) + " must be at least 1x1");
 
+  for (const ExrChannel& c : extra) {
+    if (c.image == nullptr || c.image->width() != w || c.image->height() != h)
+      throw dl::InvalidArgument("EXR '" + path.string() + "': channel '" + c.name + "' is missing or not " +
+                                std::to_string(w) + "x" + std::to_string(h));
+    if (c.name.empty() || c.name == "Y" || c.name == "R" || c.name == "G" || c.name == "B")
+      throw dl::InvalidArgument("EXR '" + path.string() + "': extra channel name '" + c.name + "' is reserved or empty");
+  }
   Imf::Header header(w, h);
   header.compression() = Imf::ZIP_COMPRESSION;
   // Standard attribute: luminance (cd/m²) of RGB = (1, 1, 1) — pixel values are absolute.
@@ -91,6 +98,12 @@ void write_exr(const fs::path& path, const render::ImageF* Y, const render::Imag
     fb.insert("R", Imf::Slice(Imf::FLOAT, base + offsetof(render::Rgb, r), xs, ys));
     fb.insert("G", Imf::Slice(Imf::FLOAT, base + offsetof(render::Rgb, g), xs, ys));
     fb.insert("B", Imf::Slice(Imf::FLOAT, base + offsetof(render::Rgb, b), xs, ys));
+  }
+
+  for (const ExrChannel& c : extra) {
+    header.channels().insert(c.name, Imf::Channel(Imf::FLOAT));
+    fb.insert(c.name, Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(const_cast<float*>(c.image->data())),
+                                 sizeof(float), sizeof(float) * row));
   }
 
   const fs::path tmp = temporary_path_for(path);
@@ -128,6 +141,12 @@ ExrImage read_exr(const fs::path& path) {
       fb.insert("R", Imf::Slice::Make(Imf::FLOAT, base + offsetof(render::Rgb, r), dw, xs, ys));
       fb.insert("G", Imf::Slice::Make(Imf::FLOAT, base + offsetof(render::Rgb, g), dw, xs, ys));
       fb.insert("B", Imf::Slice::Make(Imf::FLOAT, base + offsetof(render::Rgb, b), dw, xs, ys));
+    }
+    for (auto c = channels.begin(); c != channels.end(); ++c) {
+      const std::string name = c.name();
+      if (name == "Y" || name == "R" || name == "G" || name == "B" || c.channel().type != Imf::FLOAT) continue;
+      render::ImageF& img = out.extra.emplace(name, render::ImageF(out.width, out.height)).first->second;
+      fb.insert(name, Imf::Slice::Make(Imf::FLOAT, img.data(), dw, sizeof(float), sizeof(float) * row));
     }
     file.setFrameBuffer(fb);
     file.readPixels(dw.min.y, dw.max.y);

@@ -7,6 +7,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "render/image.hpp"
 
@@ -35,16 +36,25 @@ struct ExrImage {
   std::optional<render::ImageF> Y;      ///< channel "Y"
   std::optional<render::ImageRgbF> rgb; ///< channels "R","G","B"
   ImageAttributes attributes;           ///< every string attribute in the header
+  /// Every other FLOAT channel by name (e.g. "Y_se", the per-pixel standard error of a reference image).
+  std::map<std::string, render::ImageF> extra;
   int width = 0, height = 0;
+};
+
+/// A named extra channel for write_exr (not Y, R, G or B; the image's size).
+struct ExrChannel {
+  std::string name;
+  const render::ImageF* image = nullptr;
 };
 
 /// Writes an EXR (32-bit float channels, ZIP compression) holding Y and/or RGB — at least one, equal
 /// sizes — plus `attributes` as string attributes and the standard attribute whiteLuminance = 1 (pixel
 /// values are absolute, in cd/m²). Throws dl::InvalidArgument for bad images, std::runtime_error naming
-/// the path when the file cannot be written (no file is left behind).
+/// the path when the file cannot be written (no file is left behind). `extra`: further FLOAT channels.
 void write_exr(const std::filesystem::path& path, const render::ImageF* Y, const render::ImageRgbF* rgb,
-               const ImageAttributes& attributes = {});
-/// Reads channels Y and R,G,B when present (others ignored) and all string attributes. Throws
+               const ImageAttributes& attributes = {}, const std::vector<ExrChannel>& extra = {});
+/// Reads channels Y and R,G,B when present, every other FLOAT channel into `extra`, and all string
+/// attributes. Throws
 /// std::runtime_error naming the path on failure.
 ExrImage read_exr(const std::filesystem::path& path);
 
