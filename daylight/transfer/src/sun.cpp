@@ -356,7 +356,8 @@ SunBounceGather::SunBounceGather(const RayScene& scene, std::span<const SamplePo
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 4), [&](const tbb::blocked_range<std::size_t>& r) {
       std::vector<Vec3> dirs(static_cast<std::size_t>(rays));
       std::vector<RTCRayHit> hits;
-      for (std::size_t p = r.begin(); p != r.end(); ++p)
+      for (std::size_t p = r.begin(); p != r.end(); ++p) {
+        if (m_store_point_hits) per_point[p].reserve(static_cast<std::size_t>(rays));  // one allocation, not log₂(rays)
         gather_hits(impl, m_point_origin[p], m_point_normal[p], rays, point_seed(seed, kStreamSunGather, p), dirs, hits,
                     [&](std::uint32_t tri, float u, float v, float tau) {
                       mark_hit(tri);
@@ -364,6 +365,7 @@ SunBounceGather::SunBounceGather(const RayScene& scene, std::span<const SamplePo
                       per_point[p].push_back(SurfaceHit{tri, u, v});
                       if (glass) per_point_tau[p].push_back(tau);
                     });
+      }
     });
     for (int level = 0; bounces >= 2 && level < bounces - 1; ++level) {
       std::vector<std::uint32_t> frontier;
@@ -389,6 +391,7 @@ SunBounceGather::SunBounceGather(const RayScene& scene, std::span<const SamplePo
         std::vector<RTCRayHit> hits;
         for (std::size_t i = r.begin(); i != r.end(); ++i) {
           const std::size_t k = first + i;
+          per_side[k].reserve(static_cast<std::size_t>(m_vertex_rays));
           gather_hits(impl, m_vertex_origin[k], m_vertex_normal[k], m_vertex_rays,
                       point_seed(seed, kStreamSunGather + 16, frontier[i]), dirs, hits,
                       [&](std::uint32_t tri, float u, float w, float tau) {
@@ -411,6 +414,55 @@ SunBounceGather::SunBounceGather(const RayScene& scene, std::span<const SamplePo
   m_vertex_hits.reserve(m_vertex_offsets.back());
   for (auto& v : per_side) m_vertex_hits.insert(m_vertex_hits.end(), v.begin(), v.end());
   for (auto& v : per_side_tau) m_vertex_hit_tau.insert(m_vertex_hit_tau.end(), v.begin(), v.end());
+  if (bounces < 2) return;
+  // The vertex passes' interpolations as sparse rows, built once: each frame runs bounces − 2 passes over
+  // them. (The points keep the per-hit interpolation: one use per frame, and the same arithmetic whether
+  // their hits are stored or traced again.)
+  m_vertex_rows = vertex_rows();
+}
+
+// The vertex sides' stored hits as sparse rows: for each hit, ρ τ_panes × its barycentrics on the three
+// vertex sides it meets (and τ_d τ_panes on the other face's sides for translucent triangles), merged per
+// side in side order (sums independent of slot numbering), with a dense accumulator per slot.
+SunBounceGather::SparseRows SunBounceGather::vertex_rows() const {
+  const RayScene::Impl& impl = m_scene->impl();
+  const auto& g = impl.geometry;
+  const bool translucent = !g.triangle_diffuse_transmittance.empty();
+  SparseRows rows;
+  std::vector<double> acc(m_side_of_slot.size(), 0.0);
+  std::vector<std::uint32_t> touched;
+  auto add = [&](std::uint32_t face, const std::array<std::uint32_t, 3>& t, const double (&bary)[3], double w) {
+    if (w == 0.0) return;
+    const std::uint32_t tri = face & ~kBackFace;
+    for (int j = 0; j < 3; ++j) {
+      const std::int32_t slot = m_slot[hit_side(impl, tri, (face & kBackFace) == 0, t[static_cast<std::size_t>(j)])];
+      if (slot < 0 || bary[j] == 0.0) continue;
+      const auto k = static_cast<std::size_t>(slot);
+      if (acc[k] == 0.0) touched.push_back(static_cast<std::uint32_t>(slot));
+      acc[k] += w * bary[j];
+    }
+  };
+  for (std::size_t r = 0; r + 1 < m_vertex_offsets.size(); ++r) {
+    for (std::size_t i = m_vertex_offsets[r]; i < m_vertex_offsets[r + 1]; ++i) {
+      const SurfaceHit& h = m_vertex_hits[i];
+      const std::uint32_t tri = h.triangle & ~kBackFace;
+      const double panes = m_vertex_hit_tau.empty() ? 1.0 : static_cast<double>(m_vertex_hit_tau[i]);
+      const double bary[3] = {1.0 - static_cast<double>(h.u) - static_cast<double>(h.v), static_cast<double>(h.u),
+                              static_cast<double>(h.v)};
+      add(h.triangle, g.triangles[tri], bary, g.triangle_reflectance[tri] * panes);
+      if (translucent) add(h.triangle ^ kBackFace, g.triangles[tri], bary, g.diffuse_transmittance(tri) * panes);
+    }
+    std::sort(touched.begin(), touched.end(),
+              [&](std::uint32_t x, std::uint32_t y) { return m_side_of_slot[x] < m_side_of_slot[y]; });
+    for (std::uint32_t k : touched) {
+      rows.slot.push_back(k);
+      rows.weight.push_back(acc[k]);
+      acc[k] = 0.0;
+    }
+    rows.offsets.push_back(rows.slot.size());
+    touched.clear();
+  }
+  return rows;
 }
 
 void SunBounceGather::evaluate(const Vec3& s, double E_vn_lx, double radius_rad, const SunSettings& settings,
@@ -510,11 +562,7 @@ void SunBounceGather::evaluate(const Vec3& s, double E_vn_lx, double radius_rad,
           const std::size_t first = m_vertex_offsets[v];
           if (translucent) flipped(hits, other);
           if (!settings.exact_vertex_hits) {
-            for (std::size_t k = 0; k < hits.size(); ++k) {
-              sum += vertex_weight(first + k) * interpolate(impl, e_direct, m_slot, hits[k].triangle, hits[k].u, hits[k].v);
-              if (translucent)
-                sum += vertex_trans_weight(first + k) * interpolate(impl, e_direct, m_slot, other[k].triangle, other[k].u, other[k].v);
-            }
+            sum = m_vertex_rows.dot(v, e_direct);
           } else {
             direct_at_hits(impl, hits, s, E_vn_lx, eps, b1, b2, cos_r, settings.disc_samples, may_be_lit, lit_hits, traced);
             for (std::size_t k = 0; k < hits.size(); ++k) sum += vertex_weight(first + k) * lit_hits.direct[k];
@@ -530,16 +578,7 @@ void SunBounceGather::evaluate(const Vec3& s, double E_vn_lx, double radius_rad,
       });
       for (int pass = 2; pass < m_bounces; ++pass) {
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 256), [&](const tbb::blocked_range<std::size_t>& r) {
-          for (std::size_t v = r.begin(); v != r.end(); ++v) {
-            double sum = 0.0;
-            for (std::size_t k = m_vertex_offsets[v]; k < m_vertex_offsets[v + 1]; ++k) {
-              const SurfaceHit& h = m_vertex_hits[k];
-              sum += vertex_weight(k) * interpolate(impl, e_prev, m_slot, h.triangle, h.u, h.v);
-              if (translucent)
-                sum += vertex_trans_weight(k) * interpolate(impl, e_prev, m_slot, h.triangle ^ kBackFace, h.u, h.v);
-            }
-            e_next[v] = sum * inv_nv;
-          }
+          for (std::size_t v = r.begin(); v != r.end(); ++v) e_next[v] = m_vertex_rows.dot(v, e_prev) * inv_nv;
         });
         for (std::size_t v = 0; v < nv; ++v) e_ind[v] += e_next[v];
         std::swap(e_prev, e_next);
@@ -581,11 +620,12 @@ void SunBounceGather::evaluate(const Vec3& s, double E_vn_lx, double radius_rad,
           const SurfaceHit& h = hits[k];
           const std::uint32_t tri = h.triangle & ~kBackFace;
           const double panes = tau ? static_cast<double>(tau[k]) : 1.0;
-          const double e = (m_bounces >= 2 ? interpolate(impl, e_ind, m_slot, h.triangle, h.u, h.v) : 0.0) + lit_hits.direct[k];
+          const bool later = m_bounces >= 2;
+          const double e = (later ? interpolate(impl, e_ind, m_slot, h.triangle, h.u, h.v) : 0.0) + lit_hits.direct[k];
           sum += g.triangle_reflectance[tri] * panes * e;
           if (translucent && g.diffuse_transmittance(tri) > 0.0) {
-            const double e_other =
-                (m_bounces >= 2 ? interpolate(impl, e_ind, m_slot, h.triangle ^ kBackFace, h.u, h.v) : 0.0) + lit_through.direct[k];
+            const double e_other = (later ? interpolate(impl, e_ind, m_slot, h.triangle ^ kBackFace, h.u, h.v) : 0.0) +
+                                   lit_through.direct[k];
             sum += g.diffuse_transmittance(tri) * panes * e_other;
           }
         }

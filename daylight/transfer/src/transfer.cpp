@@ -254,6 +254,7 @@ struct PassSpec {
   const std::vector<double>* point_importance = nullptr;
   double sensor_importance = 1.0;
   const std::vector<std::int32_t>* side_slot = nullptr;     // traced gathers: side → row of gather_source
+  std::size_t gather_row_size = 0;  // values per row of gather_source and gather_out; 0 = row_size()
 };
 
 // Importance of the vertex sides, summed in fixed point (units of 2⁻⁴⁸ ≈ 3.6·10⁻¹⁵; 0 = not met by any
@@ -315,13 +316,14 @@ class Tracer {
     if (m_cancel.load()) throw Cancelled();
   }
 
-  // out[p] = Σ_e w_e src[v_e] over the stored gathers (one bounce of the Jacobi iteration).
-  void apply_stored(const std::vector<GatherList>& gathers, const std::vector<double>& src, std::vector<double>& out) {
-    const std::size_t R = row_size();
+  // out[p] = Σ_e w_e src[v_e] over the stored gathers (one bounce of the Jacobi iteration), rows of R
+  // values (row_size(), or fewer after column pruning).
+  void apply_stored(const std::vector<GatherList>& gathers, const std::vector<double>& src, std::vector<double>& out,
+                    std::size_t R) {
     const std::size_t count = gathers.size();
     out.assign(count * R, 0.0);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 64), [&](const tbb::blocked_range<std::size_t>& r) {
-      for (std::size_t p = r.begin(); p != r.end(); ++p) accumulate(gathers[p], src, out.data() + p * R);
+      for (std::size_t p = r.begin(); p != r.end(); ++p) accumulate(gathers[p], src, out.data() + p * R, R);
     });
     report(static_cast<double>(count));
     if (m_cancel.load()) throw Cancelled();
@@ -340,8 +342,7 @@ class Tracer {
   }
 
  private:
-  void accumulate(const GatherList& g, const std::vector<double>& src, double* out) const {
-    const std::size_t R = row_size();
+  void accumulate(const GatherList& g, const std::vector<double>& src, double* out, std::size_t R) const {
     for (const GatherEntry& e : g)
       axpy(R, static_cast<double>(e.weight), src.data() + static_cast<std::size_t>(e.vertex) * R, out);
   }
@@ -808,11 +809,12 @@ class Tracer {
     const Vec3& n = pts.normal[p];
     const bool need_direct = spec.direct_sh || spec.direct_fine || spec.direct_rows;
     double* row = spec.direct_rows ? rows->data() + p * R : nullptr;
-    double* gout = spec.gather_out ? spec.gather_out->data() + p * R : nullptr;
+    const std::size_t GR = spec.gather_row_size ? spec.gather_row_size : R;
+    double* gout = spec.gather_out ? spec.gather_out->data() + p * GR : nullptr;
 
     // Gather from stored lists: no rays.
     if (spec.stored_gathers) {
-      accumulate((*spec.stored_gathers)[p], *spec.gather_source, gout);
+      accumulate((*spec.stored_gathers)[p], *spec.gather_source, gout, GR);
       return;
     }
     const bool open = !m_impl.anything_above(o, n);
@@ -906,7 +908,7 @@ class Tracer {
       }
       if (gout) {
         if (spec.side_slot) remap(sc.gather_list, *spec.side_slot);
-        accumulate(sc.gather_list, *spec.gather_source, gout);
+        accumulate(sc.gather_list, *spec.gather_source, gout, GR);
       }
       if (spec.store_gathers) (*spec.store_gathers)[p] = sc.gather_list;
     }
@@ -1469,13 +1471,39 @@ TransferResult compute_transfer(const RayScene& scene, std::span<const SamplePoi
       }
     for (auto& g : sensor_gathers) remap(g, slot);
 
+    // Column pruning: the passes only mix rows, so a column that is zero in every direct row (a sky patch no
+    // computed side sees directly, e.g. behind the walls of a side-lit room) stays zero. The stored passes
+    // run on the used columns only, the same operations on the same values in the same order (identical
+    // results), and the rows are expanded after.
+    std::vector<std::size_t> used_columns;
+    if (store && passes > 0) {
+      std::vector<char> used(R, 0);
+      for (std::size_t i = 0; i < X.size(); ++i)
+        if (X[i] != 0.0) used[i % R] = 1;
+      for (std::size_t c = 0; c < R; ++c)
+        if (used[c]) used_columns.push_back(c);
+      if (used_columns.size() == R) used_columns.clear();
+    }
+    const std::size_t Rp = used_columns.empty() ? R : used_columns.size();
+    auto compact = [&](std::vector<double>& rows) {
+      for (std::size_t a = 0; a < A; ++a)
+        for (std::size_t j = 0; j < Rp; ++j) rows[a * Rp + j] = rows[a * R + used_columns[j]];
+      rows.resize(A * Rp);
+    };
+    auto expand = [&](std::vector<double>& rows, std::size_t count) {
+      std::vector<double> full(count * R, 0.0);
+      for (std::size_t a = 0; a < count; ++a)
+        for (std::size_t j = 0; j < Rp; ++j) full[a * R + used_columns[j]] = rows[a * Rp + j];
+      rows.swap(full);
+    };
+    if (!used_columns.empty()) compact(X);
     std::vector<double> delta = X, next, X_sensors;
     if (bounces > 0 && passes_for_sensors == 0) X_sensors = X;
     std::optional<Points> all_sides;  // for re-traced gathers
     if (!store && passes > 0) all_sides.emplace(make_side_points(v_origin, v_normal, support, vertex_rays, s, side_of_slot));
     for (int pass = 1; pass <= passes; ++pass) {
       if (store) {
-        tracer.apply_stored(gathers, delta, next);
+        tracer.apply_stored(gathers, delta, next, Rp);
       } else {
         next.assign(A * R, 0.0);
         PassSpec spec;
@@ -1490,14 +1518,19 @@ TransferResult compute_transfer(const RayScene& scene, std::span<const SamplePoi
       ++st.vertex_bounce_passes;
       if (pass == passes_for_sensors) X_sensors = X;
     }
+    std::vector<double>().swap(delta);
+    std::vector<double>().swap(next);
+    if (!used_columns.empty() && s.vertex_output) expand(X, A);
     // The sensors: direct light from their own rays; with bounces, the gather of X_{k−1} from the same rays.
+    // (X_sensors keeps the used columns only: the gathered rows are expanded after.)
     std::vector<double> gathered;
-    if (bounces > 0) gathered.assign(S * R, 0.0);
+    if (bounces > 0) gathered.assign(S * Rp, 0.0);
     if (bounces > 0 && store_sensors) {
       PassSpec spec;
       spec.stored_gathers = &sensor_gathers;
       spec.gather_source = &X_sensors;
       spec.gather_out = &gathered;
+      spec.gather_row_size = Rp;
       tracer.run(sp, spec, nullptr, nullptr, nullptr);
     } else {
       PassSpec spec;
@@ -1507,10 +1540,12 @@ TransferResult compute_transfer(const RayScene& scene, std::span<const SamplePoi
       if (bounces > 0) {
         spec.gather_source = &X_sensors;
         spec.gather_out = &gathered;
+        spec.gather_row_size = Rp;
         spec.side_slot = &slot;
       }
       tracer.run(sp, spec, &direct, &fine_rows, nullptr);
     }
+    if (!used_columns.empty() && bounces > 0) expand(gathered, S);
     if (bounces > 0) {
       split_rows(gathered, S, s.bands, K, s.bounce_sky_patches, s.bounce_sky_patch_group, res.sensors_interreflected,
                  K ? &res.sensors_interreflected_patches : nullptr);

@@ -36,7 +36,6 @@
 // number of threads.
 
 #include <array>
-#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -413,6 +412,20 @@ class SunBounceGather {
   std::vector<std::size_t> m_vertex_offsets;
   std::vector<SurfaceHit> m_vertex_hits;
   std::vector<float> m_hit_tau, m_vertex_hit_tau;  // τ of the panes on the way to each hit (glazed scenes only)
+  // The barycentric interpolations of a row's stored hits, merged per vertex side (in side order, so that
+  // sums do not depend on slot numbering): row r's value for per-slot f is Σ weight[i] f[slot[i]].
+  struct SparseRows {
+    std::vector<std::size_t> offsets{0};
+    std::vector<std::uint32_t> slot;
+    std::vector<double> weight;
+    double dot(std::size_t row, const std::vector<double>& f) const {
+      double sum = 0.0;
+      for (std::size_t i = offsets[row]; i < offsets[row + 1]; ++i) sum += weight[i] * f[slot[i]];
+      return sum;
+    }
+  };
+  SparseRows vertex_rows() const;
+  SparseRows m_vertex_rows;  // per slot: Σ ρ τ_panes (and τ_d τ_panes of the other side) over its stored hits
   std::vector<Vec3> m_cull_normal;  // per scene vertex, area-weighted (culling test)
   std::vector<Vec3> m_cull_origin;  // per scene vertex, a step into its triangles (culling test)
   double m_cull_eps = 0.0;
