@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <string>
@@ -27,7 +28,7 @@ enum Binding : GLuint {
 enum FlagBits : int {
   kFlagGround = 1, kFlagBounce = 2, kFlagSkyTerm = 4, kFlagSunTerm = 8, kFlagDrawSky = 16, kFlagSunDisc = 32,
   kFlagBackTransfer = 64, kFlagBackVisibility = 128, kFlagBackBounce = 256, kFlagSunTau = 512,
-  kFlagPaneReflection = 1024, kFlagBackGround = 2048
+  kFlagPaneReflection = 1024, kFlagBackGround = 2048, kFlagPhysicalPenumbra = 4096
 };
 
 // std140 layout of `Frame` (all vec4/mat4: no padding surprises). 320 bytes.
@@ -42,7 +43,9 @@ struct FrameBlock {
   float sky_grad[4];   // a, b, N·Lz, formula
   float sky_ind[4];    // f0, c, d, e
   float sky_sun[4];    // sky model's sun direction, L_g for the background below the horizon
-  float misc[4];       // x = PCF radius, y = 1 / shadow map size
+  float misc[4];       // x = PCF radius (Fixed) or minimum penumbra radius (Physical), texels; y = 1 / map
+                       // size; z = penumbra radius in texels per unit of depth difference, (D_m tan r)/texel_m;
+                       // w = maximum penumbra radius, texels
 };
 static_assert(sizeof(FrameBlock) == 320);
 
@@ -126,12 +129,31 @@ void main() {
   return s;
 }
 
+// `n` points of a Vogel disc in the unit disc (Vogel 1979, "A better way to construct the sunflower head",
+// Math. Biosci. 44: ρ_i = √((i + ½)/n), φ_i = i·π(3 − √5)): fixed and deterministic, even density without
+// the clumps of random points, as a GLSL `const vec2 name[n]`.
+std::string vogel_disc_glsl(const char* name, int n) {
+  std::string s = "const vec2 " + std::string(name) + "[" + std::to_string(n) + "] = vec2[](";
+  const double golden_angle_rad = dl::kPi * (3.0 - std::sqrt(5.0));
+  char buf[64];
+  for (int i = 0; i < n; ++i) {
+    const double rho = std::sqrt((i + 0.5) / n), phi = i * golden_angle_rad;
+    std::snprintf(buf, sizeof buf, "%svec2(%.8f, %.8f)", i ? ", " : "", rho * std::cos(phi), rho * std::sin(phi));
+    s += buf;
+  }
+  s += ");\n";
+  return s;
+}
+
 std::string scene_fragment_source() {
   std::string s = "#version 450 core\n";
   s += kFrameBlockGlsl;
+  s += vogel_disc_glsl("kBlockerDisc", 16);
+  s += vogel_disc_glsl("kPenumbraDisc", 32);
   s += R"GLSL(
 layout(binding = 0) uniform sampler2DShadow u_shadow_map;
 layout(binding = 1) uniform sampler2D u_sun_tau;
+layout(binding = 2) uniform sampler2D u_shadow_depth;  // the same texture through a sampler without comparison
 in vec3 v_world;
 in vec3 v_normal;
 in vec3 v_albedo;
@@ -143,18 +165,64 @@ in float v_vis_back;
 in float v_bounce_back;
 layout(location = 0) out vec4 o_hdr;
 const float kInvPi = 0.31830988618379067;
-// Shadow-map PCF times the panes' τ(θ_sun) between the receiver and the sun (bilinear at the kernel's centre).
-float shadow_map_visibility(vec3 n) {
+// Receiver-plane depth gradient dz/d(u, v) in the shadow map [Isidoro 2006, GDC "Shadow Mapping: GPU-based
+// Tips and Techniques"]: from the screen derivatives (dwx, dwy) of the world position, the plane of the
+// triangle in (u, v, z) ∈ [0, 1]³. The map's frustum is as deep as it is wide, so the gradient is the
+// receiver's slope against the sun's view in m/m: clamped to 10 (surfaces within ~6° of the sun's
+// direction), 0 where the triangle is seen edge-on (no plane to follow).
+vec2 receiver_plane_gradient(vec3 dwx, vec3 dwy) {
+  vec3 du = 0.5 * (mat3(u_light_view_proj) * dwx);
+  vec3 dv = 0.5 * (mat3(u_light_view_proj) * dwy);
+  float det = du.x * dv.y - du.y * dv.x;
+  if (abs(det) < 1e-20) return vec2(0.0);
+  vec2 g = vec2(du.z * dv.y - dv.z * du.y, dv.z * du.x - du.z * dv.x) / det;
+  float len = length(g);
+  return len > 10.0 ? g * (10.0 / len) : g;
+}
+// Physical penumbra (renderer.hpp, SunPenumbra::Physical; Fernando 2005 PCSS): blocker search, then the
+// sun's disc projected on the mean blocker depth, filtered by bilinear comparisons on the receiver plane.
+// Depths are in map units [0, 1]; u_misc.z turns a depth difference into a penumbra radius in texels.
+float pcss_visibility(vec3 q, vec2 dz_duv) {
+  float texel = u_misc.y;
+  float r_min = max(u_misc.x, 0.5);
+  float search = clamp(q.z * u_misc.z, r_min, u_misc.w) * texel;
+  float z_sum = 0.0;
+  int blockers = 0;
+  for (int i = 0; i < 16; ++i) {
+    vec2 o = kBlockerDisc[i] * search;
+    float z = texture(u_shadow_depth, q.xy + o).r;
+    if (z < q.z + dot(dz_duv, o)) {
+      z_sum += z;
+      ++blockers;
+    }
+  }
+  if (blockers == 0) return 1.0;
+  float radius = clamp((q.z - z_sum / float(blockers)) * u_misc.z, r_min, u_misc.w) * texel;
+  float sum = 0.0;
+  for (int i = 0; i < 32; ++i) {
+    vec2 o = kPenumbraDisc[i] * radius;
+    sum += texture(u_shadow_map, vec3(q.xy + o, q.z + dot(dz_duv, o)));
+  }
+  return sum * (1.0 / 32.0);
+}
+// Shadow-map visibility times the panes' τ(θ_sun) between the receiver and the sun (bilinear at the
+// kernel's centre).
+float shadow_map_visibility(vec3 n, vec3 dwx, vec3 dwy) {
   vec3 p = v_world + n * u_light.w;  // normal offset against acne
   vec4 lp = u_light_view_proj * vec4(p, 1.0);
   vec3 q = lp.xyz / lp.w * 0.5 + 0.5;
   if (any(lessThan(q, vec3(0.0))) || any(greaterThan(q, vec3(1.0)))) return 1.0;
-  int r = int(u_misc.x);
-  float texel = u_misc.y;
-  float sum = 0.0;
-  for (int dy = -r; dy <= r; ++dy)
-    for (int dx = -r; dx <= r; ++dx) sum += texture(u_shadow_map, vec3(q.xy + vec2(dx, dy) * texel, q.z));
-  float vis = sum / float((2 * r + 1) * (2 * r + 1));
+  float vis;
+  if ((u_flags.w & 4096) != 0) {
+    vis = pcss_visibility(q, receiver_plane_gradient(dwx, dwy));
+  } else {
+    int r = int(u_misc.x);
+    float texel = u_misc.y;
+    float sum = 0.0;
+    for (int dy = -r; dy <= r; ++dy)
+      for (int dx = -r; dx <= r; ++dx) sum += texture(u_shadow_map, vec3(q.xy + vec2(dx, dy) * texel, q.z));
+    vis = sum / float((2 * r + 1) * (2 * r + 1));
+  }
   if ((u_flags.w & 512) != 0) vis *= texture(u_sun_tau, q.xy).r;
   return vis;
 }
@@ -163,7 +231,8 @@ void main() {
   float sky = v_sky, vertex_vis = v_vis, bounce = v_bounce;
   // Seen from the back: the camera and n on opposite sides of the triangle's plane (g, from the
   // derivatives of the position; its sign does not matter).
-  vec3 g = cross(dFdx(v_world), dFdy(v_world));
+  vec3 dwx = dFdx(v_world), dwy = dFdy(v_world);  // here, in uniform control flow
+  vec3 g = cross(dwx, dwy);
   if (dot(n, g) * dot(g, u_camera_pos.xyz - v_world) < 0.0) {
     n = -n;
     sky = v_sky_back;
@@ -178,7 +247,7 @@ void main() {
     float cos_i = max(dot(n, s), 0.0);
     if ((u_flags.w & 8) != 0 && cos_i > 0.0) {
       float vis = 1.0;
-      if (u_flags.z == 1) vis = shadow_map_visibility(n);
+      if (u_flags.z == 1) vis = shadow_map_visibility(n, dwx, dwy);
       else if (u_flags.z == 2) vis = clamp(vertex_vis, 0.0, 1.0);
       e_over_pi += kInvPi * e_vn * cos_i * vis;
     }
@@ -493,6 +562,12 @@ Renderer::Renderer(Context& context, int width, int height) : m_context(context)
   gl.NamedBufferStorage(m_buffers[kSkySh], sizeof(float) * dl::sh::kMaxBands * dl::sh::kMaxBands, nullptr,
                         GL_DYNAMIC_STORAGE_BIT);
   gl.CreateQueries(GL_TIMESTAMP, 2, m_queries.data());
+  gl.CreateSamplers(1, &m_shadow_raw_sampler);
+  gl.SamplerParameteri(m_shadow_raw_sampler, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  gl.SamplerParameteri(m_shadow_raw_sampler, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  gl.SamplerParameteri(m_shadow_raw_sampler, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  gl.SamplerParameteri(m_shadow_raw_sampler, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  gl.SamplerParameteri(m_shadow_raw_sampler, GL_TEXTURE_COMPARE_MODE, GL_NONE);
   create_targets();
   check_gl(gl, "Renderer()");
 }
@@ -512,6 +587,7 @@ Renderer::~Renderer() {
   gl.DeleteBuffers(1, &m_dummy_buffer);
   gl.DeleteBuffers(1, &m_frame_ubo);
   gl.DeleteQueries(2, m_queries.data());
+  gl.DeleteSamplers(1, &m_shadow_raw_sampler);
   const unsigned fbos[4] = {m_hdr_fbo, m_ldr_fbo, m_shadow_fbo, m_sun_tau_fbo};
   for (unsigned f : fbos)
     if (f) gl.DeleteFramebuffers(1, &f);
@@ -725,6 +801,7 @@ void Renderer::set_lighting(const Lighting& lighting) {
 void Renderer::set_settings(const RenderSettings& settings) {
   dl::require_in_range("shadow map size", settings.shadow_map_size, 64, 8192, "texels");
   dl::require_in_range("PCF radius", settings.pcf_radius, 0, 4, "texels");
+  dl::require_in_range("maximum penumbra radius", settings.penumbra_max_radius_texels, 1, 64, "texels");
   if (settings.shadow_map_size != m_settings.shadow_map_size || settings.slope_bias != m_settings.slope_bias ||
       settings.constant_bias != m_settings.constant_bias)
     m_shadow_dirty = true;
@@ -759,6 +836,7 @@ void Renderer::render_shadow_map() {
   const glm::dmat4 proj = glm::ortho(-r, r, -r, r, r, 3.0 * r);
   to_floats(proj * view, m_light_view_proj.data());
   m_shadow_texel_m = 2.0 * r / size;
+  m_shadow_depth_range_m = 2.0 * r;
 
   // The frame block must carry the light matrix (and, for the panes, the sun) for the shadow passes.
   m_gl.NamedBufferSubData(m_frame_ubo, offsetof(FrameBlock, light_view_proj), sizeof(float) * 16,
@@ -893,6 +971,7 @@ FrameTimes Renderer::render(const Camera& camera) {
   if (m_has_back_visibility) bits |= kFlagBackVisibility;
   if (m_has_back_bounce) bits |= kFlagBackBounce;
   if (m_pane_index_count > 0 && shadow_mode == 1 && m_sun_tau_size > 0) bits |= kFlagSunTau;
+  if (m_settings.sun_penumbra == SunPenumbra::Physical) bits |= kFlagPhysicalPenumbra;
   if (m_pane_index_count > 0 && m_settings.pane_reflection && m_settings.draw_sky) bits |= kFlagPaneReflection;
   f.flags[0] = static_cast<std::int32_t>(k);
   f.flags[1] = m_reflectance_components;
@@ -915,6 +994,11 @@ FrameTimes Renderer::render(const Camera& camera) {
   f.sky_sun[3] = static_cast<float>(sky.ground_luminance_cd_m2);
   f.misc[0] = static_cast<float>(m_settings.pcf_radius);
   f.misc[1] = m_shadow_size > 0 ? 1.0f / static_cast<float>(m_shadow_size) : 0.0f;
+  // Penumbra radius (texels) per unit of map depth: Δd_m · tan r / texel_m with Δd_m = Δz · D_m.
+  f.misc[2] = m_shadow_texel_m > 0.0
+                  ? static_cast<float>(m_shadow_depth_range_m * std::tan(r_sun) / m_shadow_texel_m)
+                  : 0.0f;
+  f.misc[3] = static_cast<float>(m_settings.penumbra_max_radius_texels);
   gl.NamedBufferSubData(m_frame_ubo, 0, sizeof f, &f);
 
   gl.BindFramebuffer(GL_FRAMEBUFFER, m_hdr_fbo);
@@ -929,10 +1013,13 @@ FrameTimes Renderer::render(const Camera& camera) {
   gl.Disable(GL_CULL_FACE);
   gl.UseProgram(m_scene_program);
   gl.BindTextureUnit(0, m_shadow_depth);
+  gl.BindTextureUnit(2, m_shadow_depth);
+  gl.BindSampler(2, m_shadow_raw_sampler);
   if (bits & kFlagSunTau) gl.BindTextureUnit(1, m_sun_tau);
   gl.BindVertexArray(m_vao);
   const std::size_t opaque_count = m_index_count - m_pane_index_count;
   if (opaque_count > 0) gl.DrawElements(GL_TRIANGLES, static_cast<GLsizei>(opaque_count), GL_UNSIGNED_INT, nullptr);
+  gl.BindSampler(2, 0);  // unit 2 back to the texture's own parameters for other programs
   // Sky behind everything: a full-screen triangle at depth 1 where nothing was drawn.
   gl.DepthFunc(GL_LEQUAL);
   gl.DepthMask(GL_FALSE);

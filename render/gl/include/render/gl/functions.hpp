@@ -77,6 +77,10 @@ using ProcLoader = void* (*)(const char* name);
   X(TextureParameteri, PFNGLTEXTUREPARAMETERIPROC)                                                 \
   X(TextureParameterfv, PFNGLTEXTUREPARAMETERFVPROC)                                               \
   X(BindTextureUnit, PFNGLBINDTEXTUREUNITPROC)                                                     \
+  X(CreateSamplers, PFNGLCREATESAMPLERSPROC)                                                       \
+  X(DeleteSamplers, PFNGLDELETESAMPLERSPROC)                                                       \
+  X(SamplerParameteri, PFNGLSAMPLERPARAMETERIPROC)                                                 \
+  X(BindSampler, PFNGLBINDSAMPLERPROC)                                                             \
   X(GetTextureImage, PFNGLGETTEXTUREIMAGEPROC)                                                     \
   X(CreateFramebuffers, PFNGLCREATEFRAMEBUFFERSPROC)                                               \
   X(DeleteFramebuffers, PFNGLDELETEFRAMEBUFFERSPROC)                                               \

@@ -136,8 +136,39 @@ struct Lighting {
 
 enum class SunShadow {
   Off,        ///< V = 1 (no occlusion of the sun)
-  ShadowMap,  ///< depth map fitted to the scene bounds, PCF-filtered, slope-scaled bias
+  ShadowMap,  ///< depth map fitted to the scene bounds, filtered (SunPenumbra), slope-scaled bias
   PerVertex,  ///< SceneBuffers::sun_visibility interpolated across triangles
+};
+
+/// How SunShadow::ShadowMap filters the shadow edge.
+///
+/// Physical (percentage-closer soft shadows, PCSS [Fernando 2005, "Percentage-Closer Soft Shadows",
+/// NVIDIA whitepaper / SIGGRAPH sketch, eqs. for w_penumbra], for a light at infinity of angular radius r):
+///   1. blocker search: the mean light-space depth d_o (m) of the shadow-map texels nearer the sun than the
+///      receiver (depth d_r, m) within a disc of radius d_r·tan r (the widest penumbra any occluder inside
+///      the light frustum can cast; 16 fixed Vogel-disc samples);
+///   2. the penumbra width perpendicular to the sun at the receiver, w = 2·(d_r − d_o)·tan r (m) — the
+///      sun's disc of angular radius r seen from the receiver, projected on the occluder's plane;
+///   3. visibility = fraction of 32 fixed Vogel-disc samples (each a bilinear depth comparison) of radius
+///      w/2 / texel_m that see past the map, each compared against the receiver's plane (receiver-plane
+///      depth bias, Isidoro 2006 "Shadow Mapping: GPU-based Tips and Techniques", GDC), clamped to
+///      [max(pcf_radius, 0.5), penumbra_max_radius_texels] texels.
+/// Exact for one planar occluder layer parallel to the map (orthographic light: the map's texels are
+/// metres perpendicular to the sun); with several occluder layers at different depths, d_o is their mean.
+/// Domain and singular behaviour: no blocker (d_o ≥ d_r everywhere in the search disc) → V = 1 without
+/// filtering; r = 0 or d_r − d_o → 0 (contact) → the minimum radius; the sun at the horizon: the map looks
+/// along the ground, receiver slopes are clamped to 10 m/m (surfaces within ~6° of the sun's direction get
+/// the plain slope-scaled bias only). The map cannot resolve an edge finer than about one texel (bilinear
+/// comparison: a 10–90 % width of ~0.8 texel), so penumbrae narrower than that come out one texel wide:
+/// the minimum. Beyond a radius of ~6 texels the 32 samples lie more than 2 texels apart and the penumbra
+/// shows faint steps (≤ 1/32 of the sun step each, smoothed by the bilinear comparison).
+/// Measured accuracy (penumbra width, edge position, acne): references/shadow_accuracy.md.
+///
+/// Fixed: the former PCF, (2·pcf_radius + 1)² bilinear comparisons on a square of texels, whatever the
+/// geometry (the penumbra is as wide as the kernel: ~2·pcf_radius + 1 texels).
+enum class SunPenumbra {
+  Physical,
+  Fixed,
 };
 
 struct RenderSettings {
@@ -147,8 +178,17 @@ struct RenderSettings {
   bool sun_bounce = true;         ///< interreflected sunlight (needs SceneBuffers::sun_bounce)
   bool draw_sky = true;           ///< analytic sky background; off = black (0 cd/m²)
   bool sun_disc = true;           ///< the sun's disc in the background
-  int shadow_map_size = 2048;     ///< texels per side, [64, 8192]
-  int pcf_radius = 1;             ///< PCF kernel (2r+1)² bilinear comparisons, [0, 4] (1: 3×3 = 4×4 texels)
+  /// Texels per side, [64, 8192]. The map covers the scene's bounding sphere (diameter D m, seen from the
+  /// sun): one texel is D / size metres perpendicular to the sun.
+  int shadow_map_size = 2048;
+  SunPenumbra sun_penumbra = SunPenumbra::Physical;  ///< shadow-edge filter (SunPenumbra)
+  /// [0, 4] texels. Fixed: the PCF kernel, (2r+1)² bilinear comparisons (1: 3×3 = 4×4 texels). Physical:
+  /// the minimum radius of the penumbra disc (0 counts as 0.5 texel; 1 = the map's resolution, see
+  /// SunPenumbra).
+  int pcf_radius = 1;
+  /// Physical: the largest penumbra-disc radius, [1, 64] texels (bounds the blocker search and the
+  /// filter; a wider physical penumbra is cut to it).
+  int penumbra_max_radius_texels = 16;
   float slope_bias = 2.0f;        ///< glPolygonOffset factor in the shadow pass
   float constant_bias = 2.0f;     ///< glPolygonOffset units in the shadow pass
   float normal_offset_texels = 1.5f;  ///< receiver offset along n, in shadow-map texels
@@ -254,6 +294,7 @@ class Renderer {
   Vec3 m_shadow_sun{0.0};
   std::array<float, 16> m_light_view_proj{};
   double m_shadow_texel_m = 0.0;
+  double m_shadow_depth_range_m = 0.0;  // far − near of the light frustum (depth 0…1 ↔ metres)
   // GL objects
   unsigned m_vao = 0;
   unsigned m_index_buffer = 0;
@@ -266,6 +307,7 @@ class Renderer {
   unsigned m_hdr_fbo = 0, m_hdr_color = 0, m_hdr_depth = 0;
   unsigned m_ldr_fbo = 0, m_ldr_color = 0;
   unsigned m_shadow_fbo = 0, m_shadow_depth = 0;
+  unsigned m_shadow_raw_sampler = 0;  // the shadow map's raw depth (no comparison, nearest): blocker search
   unsigned m_sun_tau_fbo = 0, m_sun_tau = 0;  // R32F: product of τ(θ_sun) of the panes nearer the sun
   int m_shadow_size = 0, m_sun_tau_size = 0;
   std::array<unsigned, 2> m_queries{};
