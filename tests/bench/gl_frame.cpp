@@ -154,12 +154,14 @@ void frame_table(render::gl::HeadlessContext& ctx, bool quick) {
         // Where the time goes (50k vertices, 25 coefficients, static sun).
         struct Variant { const char* name; render::gl::RenderSettings s; };
         std::vector<Variant> variants;
-        variants.push_back({"full (shadow map PCF 3x3, sky)", {}});
+        variants.push_back({"full (shadow map, physical penumbra, sky)", {}});
         render::gl::RenderSettings v = {};
+        v.sun_penumbra = render::gl::SunPenumbra::Fixed;
+        variants.push_back({"fixed PCF 3x3 (the former default)", v});
         v.pcf_radius = 0;
-        variants.push_back({"PCF 1 tap", v});
+        variants.push_back({"fixed PCF 1 tap", v});
         v.pcf_radius = 2;
-        variants.push_back({"PCF 5x5", v});
+        variants.push_back({"fixed PCF 5x5", v});
         v = {};
         v.sun_shadow = render::gl::SunShadow::Off;
         variants.push_back({"no shadow", v});

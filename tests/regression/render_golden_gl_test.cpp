@@ -78,6 +78,8 @@ TEST(RenderGolden, SpherePlaneCie12MatchesGoldenImage) {
     beyond += rel > kPixelRelativeTolerance;
   }
   const double n = static_cast<double>(lum.size());
+  RecordProperty("mean_relative_difference", std::to_string(sum_rel / n));
+  RecordProperty("pixels_beyond_1_percent", std::to_string(beyond));
   EXPECT_LE(sum_rel / n, kMeanRelativeTolerance);
   EXPECT_LE(beyond / n, kMaxFractionBeyond) << beyond << " pixels differ by more than 1 %";
 }
