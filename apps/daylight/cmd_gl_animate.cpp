@@ -52,6 +52,7 @@ struct Options {
   double fov_deg = 50.0;
   std::string camera_position, camera_target;
   std::string tone = "reinhard";
+  std::string penumbra = "physical";
   int fps = 12;
   bool no_video = false;
   std::string out = "out/animate";
@@ -134,6 +135,7 @@ int run(Options& o) {
   render::gl::LightingUpdater updater(scene.bands);
   render::gl::RenderSettings settings;
   settings.sun_shadow = render::gl::SunShadow::ShadowMap;
+  if (o.penumbra == "fixed") settings.sun_penumbra = render::gl::SunPenumbra::Fixed;
   settings.sun_bounce = scene.has_bounce();
   renderer.set_settings(settings);
   render::gl::Camera camera;
@@ -259,6 +261,8 @@ apps::CommandRun setup_animate(CLI::App& app) {
   app.add_option("--camera-position", o->camera_position, "Camera position x,y,z (ENU world, m); default frames the scene");
   app.add_option("--camera-target", o->camera_target, "Camera target x,y,z (ENU world, m)");
   app.add_option("--tone", o->tone, "Tone operator per frame: exposure, reinhard, ward, tumblin-rushmeier")->capture_default_str();
+  app.add_option("--penumbra", o->penumbra, "Sun shadow-map penumbra: physical (from the sun's angular size, PCSS), fixed (3×3 PCF)")
+      ->check(CLI::IsMember({"physical", "fixed"}))->capture_default_str();
   app.add_option("--fps", o->fps, "Frames per second of the MP4, [1, 120]")->capture_default_str();
   app.add_flag("--no-video", o->no_video, "Do not run ffmpeg even when it is installed");
   app.add_option("--out", o->out, "Output directory (created)")->capture_default_str();

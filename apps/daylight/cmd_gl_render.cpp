@@ -53,6 +53,7 @@ struct Options {
   std::string exr, png;
   std::string shadow = "map";
   int shadow_map_size = 2048;
+  std::string penumbra = "physical";
   std::string tone = "reinhard";
   std::optional<double> ev100;
   double display_max_cd_m2 = 100.0;
@@ -362,6 +363,7 @@ int run(Options& o) {
   render::gl::RenderSettings settings;
   settings.sun_shadow = shadow;
   settings.shadow_map_size = o.shadow_map_size;
+  if (o.penumbra == "fixed") settings.sun_penumbra = render::gl::SunPenumbra::Fixed;
   settings.sun_bounce = scene.has_bounce();
   settings.draw_sky = !o.no_sky;
   settings.pane_reflection = !o.no_pane_reflection;
@@ -376,6 +378,7 @@ int run(Options& o) {
   attributes["daylight.ground_luminance_cd_m2"] = std::to_string(sky.ground_luminance_cd_m2());
   attributes["daylight.sh_bands"] = std::to_string(scene.bands);
   attributes["daylight.sun_shadow"] = o.shadow;
+  attributes["daylight.sun_penumbra"] = o.penumbra;
   attributes["daylight.pane_triangles"] = std::to_string(renderer.pane_triangle_count());
   attributes["daylight.back_sides"] = o.scene.back_sides;
   attributes["daylight.camera"] = "position " + std::to_string(camera.position.x) + "," +
@@ -425,6 +428,8 @@ apps::CommandRun setup_render(CLI::App& app) {
       ->capture_default_str();
   app.add_option("--shadow-map-size", o->shadow_map_size, "Shadow map texels per side, [64, 8192]")
       ->capture_default_str();
+  app.add_option("--penumbra", o->penumbra, "Sun shadow-map penumbra: physical (from the sun's angular size, PCSS), fixed (3×3 PCF)")
+      ->check(CLI::IsMember({"physical", "fixed"}))->capture_default_str();
   app.add_option("--tone", o->tone, "Tone operator: exposure, reinhard, ward, tumblin-rushmeier")->capture_default_str();
   app.add_option("--ev", o->ev100, "Exposure value at ISO 100 for --tone exposure [EV], [-20, 40] "
                                    "(default: metered from the image)");

@@ -61,6 +61,7 @@ struct Options {
   int width = 1280, height = 720;
   double fov_deg = 50.0;
   std::string tone = "reinhard";
+  std::string penumbra = "physical";
   int frames = 0;
   std::string time_step = "15min";
   std::string screenshot;
@@ -350,6 +351,7 @@ int run(Options& o) {
     }
     render::gl::RenderSettings rs;
     rs.sun_shadow = v.shadow;
+    if (o.penumbra == "fixed") rs.sun_penumbra = render::gl::SunPenumbra::Fixed;
     rs.sun_bounce = v.interreflection && scene.has_bounce();
     renderer.set_settings(rs);
     if (v.redraw || v.tone_dirty || o.frames > 0) {
@@ -422,6 +424,8 @@ apps::CommandRun setup_view(CLI::App& app) {
   app.add_option("--fov", o->fov_deg, "Vertical field of view [deg], [1, 170]")->capture_default_str();
   app.add_option("--tone", o->tone, "Initial tone operator: exposure, reinhard, ward, tumblin-rushmeier")
       ->capture_default_str();
+  app.add_option("--penumbra", o->penumbra, "Sun shadow-map penumbra: physical (from the sun's angular size, PCSS), fixed (3×3 PCF)")
+      ->check(CLI::IsMember({"physical", "fixed"}))->capture_default_str();
   app.add_option("--frames", o->frames, "Render this many frames (time advancing by --time-step) and exit; "
                                         "0 = interactive, [0, 100000]")
       ->capture_default_str();
