@@ -188,6 +188,32 @@ void frame_table(render::gl::HeadlessContext& ctx, bool quick) {
           renderer.set_settings(var.s);
           time_variant(var.name, false);
         }
+        // The shadow filter's cost, physical penumbra vs the fixed 3×3 PCF: interleaved rounds of 2 frames
+        // each, so that the load of a shared machine drifts over both alike (the map is not re-rendered: the
+        // penumbra mode does not change it).
+        {
+          render::gl::RenderSettings modes[2] = {{}, {}};
+          modes[1].sun_penumbra = render::gl::SunPenumbra::Fixed;
+          double wall_s[2] = {0.0, 0.0}, cpu_s[2] = {0.0, 0.0};
+          const int rounds = 12, per_round = 2;
+          for (int round = 0; round < rounds; ++round)
+            for (int m = 0; m < 2; ++m) {
+              renderer.set_settings(modes[m]);
+              renderer.render(cam);
+              ctx.gl().Finish();
+              const double w0 = wall_now_s(), c0 = cpu_now_s();
+              for (int f = 0; f < per_round; ++f) {
+                renderer.render(cam);
+                ctx.gl().Finish();
+              }
+              wall_s[m] += wall_now_s() - w0;
+              cpu_s[m] += cpu_now_s() - c0;
+            }
+          const char* names[2] = {"A/B interleaved: physical penumbra (PCSS)", "A/B interleaved: fixed PCF 3x3"};
+          for (int m = 0; m < 2; ++m)
+            std::printf("|   variant: %s | | | %d | %.1f | %.1f | |\n", names[m], rounds * per_round,
+                        1e3 * wall_s[m] / (rounds * per_round), 1e3 * cpu_s[m] / (rounds * per_round));
+        }
         renderer.set_settings({});
         // Glazing: 16 horizontal clear panes of 20 m × 20 m, 8 m above the terrain's centre (a third of
         // the view), then back-side transfer arrays (the front's data: the cost is the same).

@@ -1,7 +1,7 @@
 // Accuracy and cost of the renderer's sun shadow map (issue 13 item 3): for the cube scene of
 // renderer_shadow_gl_test (tests/unit/shadow_scene.hpp: 1 m cube on a 4 m × 4 m ground, sun 45° high from the
 // south, angular radius 0.2666°), per penumbra mode (physical with pcf_radius 1 and 0, fixed 3×3) ×
-// shadow_map_size × bias scale (slope_bias, constant_bias and normal_offset_texels all × 0.5, 1, 2), prints
+// shadow_map_size × bias scale (slope_bias, constant_bias and normal_offset_texels all × 0.25, 0.5, 1, 2), prints
 //   - the 10–90 % penumbra width on the ground at the cube's far shadow edge (top north edge, 1 m high) and
 //     its error against the closed form (shadowscene::ground_penumbra_width_m), the penumbra's 10–90 %
 //     width in map texels (perpendicular to the sun);
@@ -10,7 +10,7 @@
 //   - acne: the fraction of pixels that are certainly sunlit (rays to 13 points over a disc of 2 × the
 //     sun's radius all miss the cube) but render with V < 0.98, on the ground and on the cube's sunlit faces
 //     (top and south), and leak: the fraction of certainly shadowed ground pixels with V > 0.02, from an
-//     oblique 480 × 360 view;
+//     oblique 480 × 360 view; and acne on a faceted sphere (sphere_acne);
 //   - the wall and CPU time of a 1280 × 720 frame of the scene (static sun: the filter's cost, the map reused).
 // A program that prints a table; it never fails on time. Usage: bench_gl_shadow_accuracy [--quick]
 
@@ -120,10 +120,71 @@ int sun_class(const shadowscene::Params& p, const Vec3& point, const Vec3& norma
   return hits == 0 ? 1 : (hits == n ? -1 : 0);
 }
 
+// Acne on a curved receiver: a faceted UV sphere (radius 1 m, 16 rings × 32 segments, as the golden test's)
+// standing on the ground, seen from the south-east. Of its pixels that face the sun (n·s ≥ 0.3 for the true
+// sphere's normal at the pixel ray's hit: far from the terminator, where the facets cannot shade each other),
+// the fraction where the shadow-mapped sun term is < 0.98 of the unshadowed one (SunShadow::Off, same frame
+// otherwise: the ratio of the two sun terms needs no normal).
+double sphere_acne(render::gl::HeadlessContext& ctx, const shadowscene::Params& p, const RenderSettings& s) {
+  shadowscene::Mesh mesh;
+  const double g = p.ground_half_m;
+  mesh.quad({-g, -g, 0}, {g, -g, 0}, {g, g, 0}, {-g, g, 0}, {0, 0, 1}, p.ground_reflectance, 4);
+  const Vec3 c{0.0, 0.0, 1.0};
+  const int rings = 16, segments = 32;
+  const auto base = static_cast<std::uint32_t>(mesh.positions.size() / 3);
+  for (int j = 0; j <= rings; ++j)
+    for (int i = 0; i <= segments; ++i) {
+      const Vec3 n = dl::direction_from_spherical(dl::kPi * j / rings, dl::kTwoPi * i / segments);
+      for (int k = 0; k < 3; ++k) {
+        mesh.positions.push_back(static_cast<float>(c[k] + n[k]));
+        mesh.normals.push_back(static_cast<float>(n[k]));
+      }
+      mesh.reflectance.push_back(p.cube_reflectance);
+      mesh.transfer.push_back(static_cast<float>(1.0 / std::sqrt(4.0 * dl::kPi)));
+    }
+  for (int j = 0; j < rings; ++j)
+    for (int i = 0; i < segments; ++i) {
+      const auto a = base + static_cast<std::uint32_t>(j * (segments + 1) + i);
+      const auto b = a + 1, cc = a + static_cast<std::uint32_t>(segments + 1), d = cc + 1;
+      mesh.indices.insert(mesh.indices.end(), {a, cc, d, a, d, b});
+    }
+  const int w = 320, h = 320;
+  render::gl::Renderer r(ctx, w, h);
+  r.set_scene(mesh.buffers());
+  r.set_lighting(shadowscene::make_lighting(p));
+  render::gl::Camera cam;
+  cam.position = {2.5, -3.0, 2.0};
+  cam.target = c;
+  cam.vertical_fov_rad = dl::deg_to_rad(45.0);
+  r.set_settings(s);
+  r.render(cam);
+  const render::ImageF shadowed = r.read_luminance();
+  RenderSettings off = s;
+  off.sun_shadow = render::gl::SunShadow::Off;
+  r.set_settings(off);
+  r.render(cam);
+  const render::ImageF unshadowed = r.read_luminance();
+  long lit = 0, acne = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const Vec3 d = r.pixel_direction(cam, x, y), oc = cam.position - c;
+      const double b = glm::dot(oc, d), disc = b * b - (glm::dot(oc, oc) - 1.0);
+      if (disc < 0.0) continue;
+      const Vec3 n = glm::normalize(cam.position + (-b - std::sqrt(disc)) * d - c);
+      if (glm::dot(n, p.sun_direction()) < 0.3) continue;
+      const double sky = static_cast<double>(p.cube_reflectance) * p.sky_luminance_cd_m2;
+      const double sun_off = static_cast<double>(unshadowed.at(x, y)) - sky;
+      if (sun_off <= 0.0) continue;  // the ray and the facets disagree at the silhouette
+      ++lit;
+      acne += (static_cast<double>(shadowed.at(x, y)) - sky) / sun_off < 0.98;
+    }
+  return lit ? static_cast<double>(acne) / static_cast<double>(lit) : 0.0;
+}
+
 struct Row {
   double width_m = 0.0, edge_error_m = 0.0;
   bool found = false;
-  double acne_ground = 0.0, acne_faces = 0.0, leak_ground = 0.0;
+  double acne_ground = 0.0, acne_faces = 0.0, leak_ground = 0.0, acne_sphere = 0.0;
   double frame_wall_ms = 0.0, frame_cpu_ms = 0.0;
 };
 
@@ -199,6 +260,7 @@ Row measure(render::gl::HeadlessContext& ctx, const shadowscene::Params& p, cons
     row.acne_faces = lit_faces ? static_cast<double>(acne_faces) / static_cast<double>(lit_faces) : 0.0;
     row.leak_ground = dark_ground ? static_cast<double>(leak_ground) / static_cast<double>(dark_ground) : 0.0;
   }
+  row.acne_sphere = sphere_acne(ctx, p, s);
   {  // frame time, 1280 × 720, default view, static sun
     render::gl::Renderer r(ctx, 1280, 720);
     r.set_scene(mesh.buffers());
@@ -241,13 +303,13 @@ int main(int argc, char** argv) {
                 "bias ×k scales slope_bias (2), constant_bias (2) and normal_offset_texels (1.5) together.\n\n",
                 1e3 * expected_m);
     std::printf("| penumbra | map size | texel [mm] | bias | penumbra 10–90 [texels] | width [mm] | width error | "
-                "edge error [mm] | acne ground | acne cube faces | leak ground | frame wall [ms] | frame CPU [ms] |\n");
-    std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+                "edge error [mm] | acne ground | acne cube faces | acne sphere | leak ground | frame wall [ms] | frame CPU [ms] |\n");
+    std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     const std::vector<int> sizes = quick ? std::vector<int>{2048} : std::vector<int>{512, 1024, 2048, 4096};
     // mode 0: physical, 1: physical with pcf_radius 0 (minimum radius ½ texel; bias ×1 only), 2: fixed 3×3.
     for (const int mode : {0, 1, 2})
       for (const int size : sizes)
-        for (const double k : {0.5, 1.0, 2.0}) {
+        for (const double k : {0.25, 0.5, 1.0, 2.0}) {
           if (mode == 1 && k != 1.0) continue;
           RenderSettings s;
           s.sun_penumbra = mode == 2 ? SunPenumbra::Fixed : SunPenumbra::Physical;
@@ -260,15 +322,15 @@ int main(int argc, char** argv) {
           const double texel_m = shadowscene::shadow_texel_m(p, size);
           const char* name = mode == 0 ? "physical" : (mode == 1 ? "physical, min r ½" : "fixed 3×3");
           if (r.found)
-            std::printf("| %s | %d | %.2f | ×%.1f | %.1f | %.2f | %+.0f %% | %+.2f | %.2f %% | %.2f %% | %.2f %% | %.1f | %.1f |\n",
+            std::printf("| %s | %d | %.2f | ×%.1f | %.1f | %.2f | %+.0f %% | %+.2f | %.2f %% | %.2f %% | %.2f %% | %.2f %% | %.1f | %.1f |\n",
                         name, size, 1e3 * texel_m, k, expected_m * std::sin(p.sun_altitude_rad) / texel_m,
                         1e3 * r.width_m, 100.0 * (r.width_m / expected_m - 1.0), 1e3 * r.edge_error_m,
-                        100.0 * r.acne_ground, 100.0 * r.acne_faces, 100.0 * r.leak_ground, r.frame_wall_ms,
+                        100.0 * r.acne_ground, 100.0 * r.acne_faces, 100.0 * r.acne_sphere, 100.0 * r.leak_ground, r.frame_wall_ms,
                         r.frame_cpu_ms);
           else
-            std::printf("| %s | %d | %.2f | ×%.1f | %.1f | no edge | | | %.2f %% | %.2f %% | %.2f %% | %.1f | %.1f |\n",
+            std::printf("| %s | %d | %.2f | ×%.1f | %.1f | no edge | | | %.2f %% | %.2f %% | %.2f %% | %.2f %% | %.1f | %.1f |\n",
                         name, size, 1e3 * texel_m, k, expected_m * std::sin(p.sun_altitude_rad) / texel_m,
-                        100.0 * r.acne_ground, 100.0 * r.acne_faces, 100.0 * r.leak_ground, r.frame_wall_ms,
+                        100.0 * r.acne_ground, 100.0 * r.acne_faces, 100.0 * r.acne_sphere, 100.0 * r.leak_ground, r.frame_wall_ms,
                         r.frame_cpu_ms);
           std::fflush(stdout);
         }
