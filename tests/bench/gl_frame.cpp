@@ -22,20 +22,15 @@
 #include "daylight/sky.hpp"
 #include "daylight/sun.hpp"
 #include "daylight/time.hpp"
+#include "bench_clock.hpp"
 #include "render/gl/context.hpp"
 #include "render/gl/renderer.hpp"
 #include "render/gl/sky_lighting.hpp"
 
 namespace {
 
-double wall_now_s() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-double cpu_now_s() {
-  timespec ts{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
+using bench::cpu_now_s;
+using bench::wall_now_s;
 
 // A rolling terrain (heightfield) of about `target_vertices` vertices over 200 m × 200 m with
 // clamped-cosine transfer of `bands` bands (the cost of the shader does not depend on the values).

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "../unit/shadow_scene.hpp"
+#include "bench_clock.hpp"
 #include "render/gl/context.hpp"
 #include "render/gl/renderer.hpp"
 
@@ -35,14 +36,8 @@ using dl::Vec3;
 using render::gl::RenderSettings;
 using render::gl::SunPenumbra;
 
-double wall_now_s() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-double cpu_now_s() {
-  timespec ts{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
+using bench::cpu_now_s;
+using bench::wall_now_s;
 
 // Ray o + t d (t > 0) against the cube [−c/2, c/2]² × [0, c] (slabs): the entry t and the entry face's normal.
 bool hit_cube(const shadowscene::Params& p, const Vec3& o, const Vec3& d, double& t_hit, Vec3& normal) {
@@ -322,13 +317,13 @@ int main(int argc, char** argv) {
           const double texel_m = shadowscene::shadow_texel_m(p, size);
           const char* name = mode == 0 ? "physical" : (mode == 1 ? "physical, min r ½" : "fixed 3×3");
           if (r.found)
-            std::printf("| %s | %d | %.2f | ×%.1f | %.1f | %.2f | %+.0f %% | %+.2f | %.2f %% | %.2f %% | %.2f %% | %.2f %% | %.1f | %.1f |\n",
+            std::printf("| %s | %d | %.2f | ×%.2g | %.1f | %.2f | %+.0f %% | %+.2f | %.2f %% | %.2f %% | %.2f %% | %.2f %% | %.1f | %.1f |\n",
                         name, size, 1e3 * texel_m, k, expected_m * std::sin(p.sun_altitude_rad) / texel_m,
                         1e3 * r.width_m, 100.0 * (r.width_m / expected_m - 1.0), 1e3 * r.edge_error_m,
                         100.0 * r.acne_ground, 100.0 * r.acne_faces, 100.0 * r.acne_sphere, 100.0 * r.leak_ground, r.frame_wall_ms,
                         r.frame_cpu_ms);
           else
-            std::printf("| %s | %d | %.2f | ×%.1f | %.1f | no edge | | | %.2f %% | %.2f %% | %.2f %% | %.2f %% | %.1f | %.1f |\n",
+            std::printf("| %s | %d | %.2f | ×%.2g | %.1f | no edge | | | %.2f %% | %.2f %% | %.2f %% | %.2f %% | %.1f | %.1f |\n",
                         name, size, 1e3 * texel_m, k, expected_m * std::sin(p.sun_altitude_rad) / texel_m,
                         100.0 * r.acne_ground, 100.0 * r.acne_faces, 100.0 * r.acne_sphere, 100.0 * r.leak_ground, r.frame_wall_ms,
                         r.frame_cpu_ms);

@@ -172,17 +172,18 @@ enum class SunPenumbra {
 };
 
 /// The shadow-map defaults (shadow_map_size 2048, physical penumbra with pcf_radius 1, slope_bias 2,
-/// constant_bias 2, normal_offset_texels 1.5) against references/shadow_accuracy.md (1 m cube on a 4 m
-/// ground, sun 45° high, penumbra measured on the ground): the 10–90 % penumbra width within 1 % of the sun
-/// disc's geometry where it spans ≥ 3 map texels (±10 % at 1.6 texels; at < 1 texel the map's floor, ~1.5
-/// texels, shows), no acne on the sunlit ground or cube faces at 0.5×, 1× or 2× these biases, and the
-/// shadow edge 2.7 mm short at 2048 texels (the normal offset: 1.5 texels × cot α of the sun's altitude;
-/// halving the biases halves it). The biases stay: acne was measured on planar receivers only, and curved
-/// or sloped ones (the terrain, spheres) need the margin; 2048 texels stay: the map resolves the physical
-/// penumbra wherever its 10–90 % width (1.37 d tan r at a distance d behind the occluder) is ≥ ~1.5 texels
-/// (1.01 D / 2048 for a scene of bounding diameter D), i.e. for d ≥ ~D / 17 (a 50 m scene: receivers more
-/// than 3 m behind the occluder; nearer ones get the ~1.5-texel floor); a finer map costs time at each
-/// shadow-map update (the sun moving) and 4 bytes per texel.
+/// constant_bias 2, normal_offset_texels 1.5) against references/shadow_accuracy.md (1 m cube and a faceted
+/// sphere on a 4 m ground, sun 45° high, penumbra measured on the ground): the 10–90 % penumbra width within
+/// 1 % of the sun disc's geometry where it spans ≥ 3 map texels (+7 % at 1.6 texels; below 1 texel the
+/// map's floor, ~1.5 texels, shows); the shadow edge 2.7 mm short at 2048 texels (mostly the normal offset,
+/// δ cot α with δ = 1.5 texels and α the sun's altitude); no acne. The biases serve both penumbra modes:
+/// the fixed PCF gets acne below them (20 % of the sphere at half the biases), the physical filter, which
+/// follows the receiver's plane, showed none down to a quarter of them (edge error +0.5 mm) — a caller that
+/// wants tight contact shadows in the physical mode may lower them; sloped receivers under a low sun were not
+/// measured. 2048 texels: the map resolves the physical penumbra wherever its 10–90 % width (1.37 d tan r at
+/// a distance d behind the occluder) is ≥ ~1.5 texels (1.01 D / 2048 for a scene of bounding diameter D),
+/// i.e. for d ≥ ~D / 17 (a 50 m scene: receivers more than 3 m behind the occluder; nearer ones get the
+/// ~1.5-texel floor); a finer map costs time at each shadow-map update (the sun moving) and 4 bytes per texel.
 struct RenderSettings {
   SunShadow sun_shadow = SunShadow::ShadowMap;
   bool sky_term = true;           ///< Σ L_i T_i + L_g T_g
