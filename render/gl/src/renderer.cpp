@@ -998,7 +998,9 @@ FrameTimes Renderer::render(const Camera& camera) {
   f.misc[2] = m_shadow_texel_m > 0.0
                   ? static_cast<float>(m_shadow_depth_range_m * std::tan(r_sun) / m_shadow_texel_m)
                   : 0.0f;
-  f.misc[3] = static_cast<float>(m_settings.penumbra_max_radius_texels);
+  // The shader clamps to [max(pcf_radius, ½), maximum]: keep the maximum ≥ the minimum (GLSL clamp is
+  // undefined otherwise).
+  f.misc[3] = static_cast<float>(std::max(m_settings.penumbra_max_radius_texels, m_settings.pcf_radius));
   gl.NamedBufferSubData(m_frame_ubo, 0, sizeof f, &f);
 
   gl.BindFramebuffer(GL_FRAMEBUFFER, m_hdr_fbo);
