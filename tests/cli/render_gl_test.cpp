@@ -72,6 +72,7 @@ TEST(RenderCli, WritesExrWithMetadataAndPng) {
   EXPECT_EQ(img.attributes.at("daylight.sky_model").find("cie:12"), 0u) << img.attributes.at("daylight.sky_model");
   EXPECT_NE(img.attributes.at("daylight.command_line").find("--sun-altitude 40"), std::string::npos);
   EXPECT_NEAR(std::stod(img.attributes.at("daylight.sun_altitude_deg")), 40.0, 1e-9);
+  EXPECT_EQ(img.attributes.at("daylight.sun_penumbra"), "physical");
   for (std::size_t i = 0; i < img.Y->size(); ++i) ASSERT_TRUE(std::isfinite(img.Y->data()[i]) && img.Y->data()[i] >= 0.0f);
   const render::Image8 p = apps::read_png(png);
   EXPECT_EQ(p.width(), 96);
@@ -192,6 +193,9 @@ TEST(RenderCli, BadInputExitsTwoNamingTheOption) {
   r = run("render " + kScene + " --sun-altitude 40 --sun-azimuth 200 --shadow maybe --png /tmp/x.png");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("--shadow"), std::string::npos) << r.err;
+  r = run("render " + kScene + " --sun-altitude 40 --sun-azimuth 200 --penumbra soft --png /tmp/x.png");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--penumbra"), std::string::npos) << r.err;
   r = run("render " + kScene + " --sun-altitude 40 --sun-azimuth 200 --compare-png /tmp/e.png --png /tmp/x.png");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("--compare-png"), std::string::npos) << r.err;
