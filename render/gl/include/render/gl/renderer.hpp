@@ -6,7 +6,8 @@
 //   sun, direct    L_sun(x) = (ρ/π) · E_vn · max(n·s, 0) · V(x) · Π τ_p(θ_sun)        [cd/m²]
 //   sun, bounced   L_b(v)   = (ρ_v/π) · E_vn · B_v                                   [cd/m²]
 // with L_i the sky's SH coefficients (cd/m²), L_g the ground luminance (cd/m²), E_vn the direct normal
-// illuminance of the sun (lx), s the unit sun direction (ENU), V the sun visibility (shadow map with PCF, or
+// illuminance of the sun (lx), s the unit sun direction (ENU), V the sun visibility (shadow map filtered as
+// SunPenumbra says, or
 // the per-vertex array, or 1), τ_p the transmittance of each pane p between x and the sun (shadow-map mode;
 // the per-vertex array carries it already), B_v the caller's sun-interreflection factor (illuminance at v from sunlight
 // that bounced in the scene, per lux of E_vn; dimensionless). The sky term is evaluated in the vertex
@@ -143,7 +144,8 @@ enum class SunShadow {
 /// How SunShadow::ShadowMap filters the shadow edge.
 ///
 /// Physical (percentage-closer soft shadows, PCSS [Fernando 2005, "Percentage-Closer Soft Shadows",
-/// NVIDIA whitepaper / SIGGRAPH sketch, eqs. for w_penumbra], for a light at infinity of angular radius r):
+/// NVIDIA whitepaper, eq. 1: w_penumbra = (d_receiver − d_blocker) · w_light / d_blocker], for a light at
+/// infinity of angular radius r, where w_light / d_blocker becomes 2 tan r):
 ///   1. blocker search: the mean light-space depth d_o (m) of the shadow-map texels nearer the sun than the
 ///      receiver (depth d_r, m) within a disc of radius d_r·tan r (the widest penumbra any occluder inside
 ///      the light frustum can cast; 16 fixed Vogel-disc samples);
@@ -158,9 +160,9 @@ enum class SunShadow {
 /// Domain and singular behaviour: no blocker (d_o ≥ d_r everywhere in the search disc) → V = 1 without
 /// filtering; r = 0 or d_r − d_o → 0 (contact) → the minimum radius; the sun at the horizon: the map looks
 /// along the ground, receiver slopes are clamped to 10 m/m (surfaces within ~6° of the sun's direction get
-/// the plain slope-scaled bias only). The map cannot resolve an edge finer than about one texel (bilinear
-/// comparison: a 10–90 % width of ~0.8 texel), so penumbrae narrower than that come out one texel wide:
-/// the minimum. Beyond a radius of ~6 texels the 32 samples lie more than 2 texels apart and the penumbra
+/// the plain slope-scaled bias only). The map cannot resolve an edge finer than about one texel (one
+/// bilinear comparison: a 10–90 % width of 0.8 texel), so narrower penumbrae come out at the floor set by
+/// the minimum radius: a 10–90 % width of ~1.5 texels with pcf_radius 1, ~1.1 texels with 0 (measured). Beyond a radius of ~6 texels the 32 samples lie more than 2 texels apart and the penumbra
 /// shows faint steps (≤ 1/32 of the sun step each, smoothed by the bilinear comparison).
 /// Measured accuracy (penumbra width, edge position, acne): references/shadow_accuracy.md.
 ///
@@ -192,7 +194,7 @@ struct RenderSettings {
   bool draw_sky = true;           ///< analytic sky background; off = black (0 cd/m²)
   bool sun_disc = true;           ///< the sun's disc in the background
   /// Texels per side, [64, 8192]. The map covers the scene's bounding sphere (diameter D m, seen from the
-  /// sun): one texel is D / size metres perpendicular to the sun.
+  /// sun, with a 1 % margin): one texel is 1.01 D / size metres perpendicular to the sun.
   int shadow_map_size = 2048;
   SunPenumbra sun_penumbra = SunPenumbra::Physical;  ///< shadow-edge filter (SunPenumbra)
   /// [0, 4] texels. Fixed: the PCF kernel, (2r+1)² bilinear comparisons (1: 3×3 = 4×4 texels). Physical:
