@@ -2,6 +2,7 @@
 // ground, sun 45° high from the south (angular radius 0.2666°), seen from straight above the far edge of the
 // cube's shadow (the one cast by the cube's top north edge, 1 m above the ground).
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -125,6 +126,43 @@ TEST(RendererShadow, PhysicalPenumbraGrowsWithTheOccludersHeight) {
   EXPECT_NEAR(m.width_10_90_m, expected_width_m, kWidthRelativeTolerance * expected_width_m);
   RecordProperty("width_10_90_mm", std::to_string(1e3 * m.width_10_90_m));
   RecordProperty("expected_width_10_90_mm", std::to_string(1e3 * expected_width_m));
+}
+
+// Singular end: the sun 0.5° above the horizon (the map looks along the ground, whose slope against the
+// sun's view is clamped; penumbrae up to the maximum radius). Every ground and cube pixel stays finite and
+// between its full-shadow and full-sun luminance (float rounding: 1e-4 of the sun step).
+TEST(RendererShadow, SunAtTheHorizonGivesFiniteVisibilityInRange) {
+  GLTEST_REQUIRE_CONTEXT(ctx);
+  shadowscene::Params p;
+  p.sun_altitude_rad = dl::deg_to_rad(0.5);
+  p.sun_azimuth_rad = dl::deg_to_rad(200.0);
+  const shadowscene::Mesh mesh = shadowscene::make_mesh(p);
+  Renderer renderer(ctx, 96, 64);
+  renderer.set_scene(mesh.buffers());
+  renderer.set_lighting(shadowscene::make_lighting(p));
+  RenderSettings s;
+  s.draw_sky = false;
+  renderer.set_settings(s);
+  render::gl::Camera cam;
+  cam.position = {0.0, 3.5, 2.5};  // from the north-west, over the long shadow
+  cam.target = {0.0, 0.0, 0.3};
+  renderer.render(cam);
+  const render::ImageF lum = renderer.read_luminance();
+  const double lo = static_cast<double>(std::min(p.ground_reflectance, p.cube_reflectance)) * p.sky_luminance_cd_m2;
+  const double hi = static_cast<double>(std::max(p.ground_reflectance, p.cube_reflectance)) *
+                    (p.sky_luminance_cd_m2 + p.sun_normal_illuminance_lx / dl::kPi);
+  const double tol = 1e-4 * p.sun_normal_illuminance_lx / dl::kPi;
+  int covered = 0;
+  for (int y = 0; y < lum.height(); ++y)
+    for (int x = 0; x < lum.width(); ++x) {
+      const double v = static_cast<double>(lum.at(x, y));
+      ASSERT_TRUE(std::isfinite(v)) << x << "," << y;
+      if (v == 0.0) continue;  // background (sky drawing off)
+      ++covered;
+      ASSERT_GE(v, lo - tol) << x << "," << y;
+      ASSERT_LE(v, hi + tol) << x << "," << y;
+    }
+  EXPECT_GT(covered, 1000);
 }
 
 TEST(RendererShadow, PenumbraSettingsOutOfRangeThrow) {
