@@ -22,20 +22,15 @@
 #include "daylight/sky.hpp"
 #include "daylight/sun.hpp"
 #include "daylight/time.hpp"
+#include "bench_clock.hpp"
 #include "render/gl/context.hpp"
 #include "render/gl/renderer.hpp"
 #include "render/gl/sky_lighting.hpp"
 
 namespace {
 
-double wall_now_s() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-double cpu_now_s() {
-  timespec ts{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
+using bench::cpu_now_s;
+using bench::wall_now_s;
 
 // A rolling terrain (heightfield) of about `target_vertices` vertices over 200 m × 200 m with
 // clamped-cosine transfer of `bands` bands (the cost of the shader does not depend on the values).
@@ -154,12 +149,14 @@ void frame_table(render::gl::HeadlessContext& ctx, bool quick) {
         // Where the time goes (50k vertices, 25 coefficients, static sun).
         struct Variant { const char* name; render::gl::RenderSettings s; };
         std::vector<Variant> variants;
-        variants.push_back({"full (shadow map PCF 3x3, sky)", {}});
+        variants.push_back({"full (shadow map, physical penumbra, sky)", {}});
         render::gl::RenderSettings v = {};
+        v.sun_penumbra = render::gl::SunPenumbra::Fixed;
+        variants.push_back({"fixed PCF 3x3 (the former default)", v});
         v.pcf_radius = 0;
-        variants.push_back({"PCF 1 tap", v});
+        variants.push_back({"fixed PCF 1 tap", v});
         v.pcf_radius = 2;
-        variants.push_back({"PCF 5x5", v});
+        variants.push_back({"fixed PCF 5x5", v});
         v = {};
         v.sun_shadow = render::gl::SunShadow::Off;
         variants.push_back({"no shadow", v});
@@ -185,6 +182,32 @@ void frame_table(render::gl::HeadlessContext& ctx, bool quick) {
         for (const auto& var : variants) {
           renderer.set_settings(var.s);
           time_variant(var.name, false);
+        }
+        // The shadow filter's cost, physical penumbra vs the fixed 3×3 PCF: interleaved rounds of 2 frames
+        // each, so that the load of a shared machine drifts over both alike (the map is not re-rendered: the
+        // penumbra mode does not change it).
+        {
+          render::gl::RenderSettings modes[2] = {{}, {}};
+          modes[1].sun_penumbra = render::gl::SunPenumbra::Fixed;
+          double wall_s[2] = {0.0, 0.0}, cpu_s[2] = {0.0, 0.0};
+          const int rounds = 12, per_round = 2;
+          for (int round = 0; round < rounds; ++round)
+            for (int m = 0; m < 2; ++m) {
+              renderer.set_settings(modes[m]);
+              renderer.render(cam);
+              ctx.gl().Finish();
+              const double w0 = wall_now_s(), c0 = cpu_now_s();
+              for (int f = 0; f < per_round; ++f) {
+                renderer.render(cam);
+                ctx.gl().Finish();
+              }
+              wall_s[m] += wall_now_s() - w0;
+              cpu_s[m] += cpu_now_s() - c0;
+            }
+          const char* names[2] = {"A/B interleaved: physical penumbra (PCSS)", "A/B interleaved: fixed PCF 3x3"};
+          for (int m = 0; m < 2; ++m)
+            std::printf("|   variant: %s | | | %d | %.1f | %.1f | |\n", names[m], rounds * per_round,
+                        1e3 * wall_s[m] / (rounds * per_round), 1e3 * cpu_s[m] / (rounds * per_round));
         }
         renderer.set_settings({});
         // Glazing: 16 horizontal clear panes of 20 m × 20 m, 8 m above the terrain's centre (a third of
