@@ -44,6 +44,13 @@ void SkySpec::validate() const {
   require_in_range("ground reflectance", ground_reflectance, 0.0, 1.0);
   require_in_range("integration tolerance", integration_tolerance, 1e-14, 1e-2);
   if (model == SkyModelKind::Perez) perez.validate();
+  if (model == SkyModelKind::Tabulated) {
+    if (!map) throw InvalidArgument("sky hdr: no map given (SkySpec::map)");
+    if (zenith_model == ZenithLuminanceModel::Igawa || zenith_model == ZenithLuminanceModel::KrochmannSeidl ||
+        zenith_model == ZenithLuminanceModel::Karayel)
+      throw InvalidArgument("zenith model = " + to_string(zenith_model) +
+                            " does not apply to a tabulated sky (its level is the map's, a user value or a given Dv)");
+  }
   if (sun_model == SunIlluminanceModel::User && sun_normal_illuminance_lx > 0.0 &&
       !sky_model_has_sun(model, cie_type))
     throw InvalidArgument("sun normal illuminance = " + format_value(sun_normal_illuminance_lx) +
@@ -51,8 +58,15 @@ void SkySpec::validate() const {
                           ", which has no direct sun (must be 0)");
 }
 
+bool sky_spec_has_sun(const SkySpec& spec) {
+  if (spec.model != SkyModelKind::Tabulated) return sky_model_has_sun(spec.model, spec.cie_type);
+  if (spec.sun_model == SunIlluminanceModel::User) return spec.sun_normal_illuminance_lx > 0.0;
+  return spec.map && spec.map->sun().found;
+}
+
 double relative_illuminance_sr(const RelativeSkyModel& model, const Vec3& n_in, double relative_tolerance) {
   const Vec3 n = glm::normalize(n_in);
+  if (const SkyMap* map = model.map()) return map->illuminance_lx(n) / map->zenith_luminance_cd_m2();
   const Vec3 s = model.model_sun_direction();
   auto f = [&](const Vec3& w) { return model.relative_luminance(w) * std::max(0.0, glm::dot(n, w)); };
   PolarIntegrationOptions opt;
@@ -78,12 +92,20 @@ PerezConditions perez_conditions_of(const SkySpec& spec, HorizontalAngles sun, d
 
 RelativeSkyModel relative_sky_model(const SkySpec& spec, HorizontalAngles sun, double earth_sun_distance_au) {
   spec.validate();
+  if (spec.model == SkyModelKind::Tabulated) return RelativeSkyModel(spec.map, sun);
   if (spec.model == SkyModelKind::Perez)
     return RelativeSkyModel(perez_conditions_of(spec, sun, earth_sun_distance_au).distribution, sun);
   return RelativeSkyModel(spec.model, spec.model == SkyModelKind::CieGeneral ? spec.cie_type : 0, sun);
 }
 
 namespace {
+// The sun a Sky of this spec uses: the map's separated sun for a Tabulated spec that asks for it.
+HorizontalAngles effective_sun(const SkySpec& spec, HorizontalAngles sun) {
+  if (spec.model == SkyModelKind::Tabulated && spec.sun_direction_from_map && spec.map && spec.map->sun().found)
+    return spec.map->sun().angles;
+  return sun;
+}
+
 // Dv/Lz of a spec's relative model for this sun, integrated adaptively (validates the spec first).
 double integrated_ratio_sr(const SkySpec& spec, HorizontalAngles sun, double earth_sun_distance_au) {
   return diffuse_to_zenith_ratio_sr(relative_sky_model(spec, sun, earth_sun_distance_au), spec.integration_tolerance);
@@ -91,16 +113,17 @@ double integrated_ratio_sr(const SkySpec& spec, HorizontalAngles sun, double ear
 }  // namespace
 
 Sky::Sky(const SkySpec& spec, HorizontalAngles sun, double earth_sun_distance_au, double sun_angular_radius)
-    : Sky(spec, sun, earth_sun_distance_au, sun_angular_radius, integrated_ratio_sr(spec, sun, earth_sun_distance_au)) {}
+    : Sky(spec, sun, earth_sun_distance_au, sun_angular_radius,
+          integrated_ratio_sr(spec, effective_sun(spec, sun), earth_sun_distance_au)) {}
 
 Sky::Sky(const SkySpec& spec, HorizontalAngles sun, double earth_sun_distance_au, double sun_angular_radius,
          double dv_over_lz_sr)
-    : m_spec(spec), m_sun(sun), m_model(relative_sky_model(spec, sun, earth_sun_distance_au)),
+    : m_spec(spec), m_sun(effective_sun(spec, sun)), m_model(relative_sky_model(spec, m_sun, earth_sun_distance_au)),
       m_distance_au(earth_sun_distance_au) {
   require_in_range("Earth-sun distance", earth_sun_distance_au, 0.9, 1.1, "AU");
   if (!(dv_over_lz_sr > 0.0 && std::isfinite(dv_over_lz_sr)))
     throw InvalidArgument("Dv/Lz = " + format_value(dv_over_lz_sr) + " sr must be positive and finite");
-  m_sun.azimuth_rad = wrap_two_pi(sun.azimuth_rad);
+  m_sun.azimuth_rad = wrap_two_pi(m_sun.azimuth_rad);
   m_sun_dir = direction_from_horizontal(m_sun);
   if (sun_angular_radius == kSunRadiusFromDistance) {
     m_sun_radius_rad = dl::sun_angular_radius_rad(earth_sun_distance_au);
@@ -117,7 +140,7 @@ void Sky::init(double dv_over_lz_sr) {
   const double earth_sun_distance_au = m_distance_au;
   m_Dv_over_Lz_sr = dv_over_lz_sr;
 
-  const bool with_sun = sky_model_has_sun(spec.model, spec.cie_type);
+  const bool with_sun = sky_spec_has_sun(spec);
   const double h = sun.altitude_rad;
   ZenithLuminanceModel zm = spec.zenith_model;
   double Dv_given_lx = spec.diffuse_horizontal_illuminance_lx;
@@ -128,11 +151,18 @@ void Sky::init(double dv_over_lz_sr) {
       Dv_given_lx = m_perez->diffuse_horizontal_illuminance_lx;
     }
   }
+  if (spec.model == SkyModelKind::Tabulated && zm == ZenithLuminanceModel::Automatic) {
+    zm = ZenithLuminanceModel::User;  // the map's own level: pixel values in cd/m²
+    m_Lz_cd_m2 = spec.map->zenith_luminance_cd_m2();
+  }
   if (zm == ZenithLuminanceModel::Automatic)
     zm = with_sun ? ZenithLuminanceModel::Karayel : ZenithLuminanceModel::KrochmannSeidl;
   switch (zm) {
     case ZenithLuminanceModel::Automatic:
-    case ZenithLuminanceModel::User: m_Lz_cd_m2 = spec.zenith_luminance_cd_m2; break;
+    case ZenithLuminanceModel::User:
+      if (spec.model != SkyModelKind::Tabulated || spec.zenith_model == ZenithLuminanceModel::User)
+        m_Lz_cd_m2 = spec.zenith_luminance_cd_m2;
+      break;
     case ZenithLuminanceModel::Igawa: m_Lz_cd_m2 = igawa_zenith_luminance_cd_m2(h, spec.clear_sky_index); break;
     case ZenithLuminanceModel::KrochmannSeidl: m_Lz_cd_m2 = krochmann_seidl_zenith_luminance_cd_m2(h); break;
     case ZenithLuminanceModel::Karayel: m_Lz_cd_m2 = karayel_zenith_luminance_cd_m2(h, spec.turbidity); break;
@@ -146,6 +176,7 @@ void Sky::init(double dv_over_lz_sr) {
   if (with_sun && h > 0.0) {
     if (spec.sun_model == SunIlluminanceModel::User) m_E_vn_lx = spec.sun_normal_illuminance_lx;
     else if (m_perez) m_E_vn_lx = m_perez->direct_normal_illuminance_lx;
+    else if (spec.model == SkyModelKind::Tabulated) m_E_vn_lx = spec.map->sun().normal_illuminance_lx;
     else m_E_vn_lx = direct_normal_illuminance_lx(h, spec.turbidity, earth_sun_distance_au);
   }
   // [RadianceGensky]: uniform ground of luminance ρ_g·E_h/π (Lambertian, lit by sky and sun).
@@ -157,7 +188,7 @@ SkySeries::SkySeries(const SkySpec& spec, double step_deg) : m_spec(spec) {
   require_in_range("SkySeries step", step_deg, 0.05, 5.0, "deg");
   const int n = static_cast<int>(std::ceil(90.0 / step_deg));
   m_step_rad = deg_to_rad(90.0 / n);
-  if (spec.model == SkyModelKind::Perez) return;  // not tabulated (sky.hpp)
+  if (spec.model == SkyModelKind::Perez || spec.model == SkyModelKind::Tabulated) return;  // not tabulated (sky.hpp)
   m_ratio_sr.resize(static_cast<std::size_t>(n) + 1);
   const int type = spec.model == SkyModelKind::CieGeneral ? spec.cie_type : 0;
   for (int k = 0; k <= n; ++k) {
@@ -216,6 +247,11 @@ void Sky::extended_sky_luminance_cd_m2(std::span<const Vec3> dirs, std::span<dou
 }
 
 double Sky::relative_luminance(const Vec3& u) const { return m_model.relative_luminance(u); }
+
+std::string Sky::model_name() const {
+  if (m_spec.model == SkyModelKind::Tabulated && m_spec.map) return "hdr:" + m_spec.map->name();
+  return sky_model_name(m_spec.model, m_spec.cie_type);
+}
 
 double Sky::sun_solid_angle_sr() const { return kTwoPi * (1.0 - std::cos(m_sun_radius_rad)); }
 

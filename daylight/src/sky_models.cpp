@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "daylight/error.hpp"
 #include "daylight/math.hpp"
@@ -44,6 +45,7 @@ bool sky_model_has_sun(SkyModelKind kind, int cie_type) {
     case SkyModelKind::Intermediate:
     case SkyModelKind::PartlyOvercast:
     case SkyModelKind::Perez:
+    case SkyModelKind::Tabulated:
       return true;
   }
   return false;
@@ -59,6 +61,7 @@ std::string sky_model_name(SkyModelKind kind, int cie_type) {
     case SkyModelKind::PartlyOvercast: return "partly-overcast";
     case SkyModelKind::Uniform: return "uniform";
     case SkyModelKind::Perez: return "perez";
+    case SkyModelKind::Tabulated: return "hdr";
   }
   return "unknown";
 }
@@ -66,7 +69,7 @@ std::string sky_model_name(SkyModelKind kind, int cie_type) {
 void parse_sky_model_name(std::string_view name, SkyModelKind& kind, int& cie_type) {
   static constexpr std::string_view kValid =
       "valid: cie:1 … cie:15, cie-overcast, cie-clear, cie-clear-turbid, intermediate, partly-overcast, uniform, "
-      "perez";
+      "perez, hdr:FILE.exr";
   cie_type = 0;
   if (name.rfind("cie:", 0) == 0) {
     const std::string_view digits = name.substr(4);
@@ -152,6 +155,9 @@ RelativeSkyModel::RelativeSkyModel(SkyModelKind kind, int cie_type, HorizontalAn
     case SkyModelKind::Perez:
       throw InvalidArgument("sky perez needs its coefficients (perez1993_distribution): use "
                             "RelativeSkyModel(PerezDistribution, sun) or relative_sky_model(SkySpec, sun)");
+    case SkyModelKind::Tabulated:
+      throw InvalidArgument("a tabulated sky needs its map: use RelativeSkyModel(SkyMapPtr, sun) or "
+                            "relative_sky_model(SkySpec, sun) with SkySpec::map");
   }
   init_norm();
 }
@@ -177,6 +183,13 @@ RelativeSkyModel::RelativeSkyModel(const PerezDistribution& perez, HorizontalAng
   m_norm = 1.0 / zenith_value;
 }
 
+RelativeSkyModel::RelativeSkyModel(SkyMapPtr map, HorizontalAngles sun)
+    : m_kind(SkyModelKind::Tabulated), m_map(std::move(map)) {
+  if (!m_map) throw InvalidArgument("tabulated sky: no map given");
+  init_sun(sun);
+  m_map_zenith_cd_m2 = m_map->zenith_luminance_cd_m2();  // > 0 (SkyMap checks it)
+}
+
 void RelativeSkyModel::init_norm() {
   const double Zs = kHalfPi - m_sun_altitude_rad;
   const double cos_Zs = m_sun.z;
@@ -194,7 +207,8 @@ SkyExtension RelativeSkyModel::extension() const {
   switch (m_kind) {
     case SkyModelKind::CieOvercast: return SkyExtension::Polynomial;
     case SkyModelKind::Uniform: return SkyExtension::Constant;
-    case SkyModelKind::Intermediate: return SkyExtension::MirroredAltitude;
+    case SkyModelKind::Intermediate:
+    case SkyModelKind::Tabulated: return SkyExtension::MirroredAltitude;
     default: return SkyExtension::MirroredGradation;
   }
 }
@@ -272,6 +286,8 @@ double RelativeSkyModel::relative_luminance(const Vec3& u) const {
       return 1.0;
     case SkyModelKind::Intermediate:
       return intermediate(u, std::atan2(u.z, std::hypot(u.x, u.y)));
+    case SkyModelKind::Tabulated:
+      return m_map->luminance_cd_m2(u) / m_map_zenith_cd_m2;
     default:
       return gradation_indicatrix(u, u.z);
   }
@@ -285,6 +301,8 @@ double RelativeSkyModel::extended_relative_luminance(const Vec3& u) const {
       return 1.0;
     case SkyModelKind::Intermediate:
       return intermediate(u, std::abs(std::atan2(u.z, std::hypot(u.x, u.y))));
+    case SkyModelKind::Tabulated:
+      return m_map->luminance_cd_m2(u) / m_map_zenith_cd_m2;  // the mirror image below the horizon
     default:
       return gradation_indicatrix(u, std::abs(u.z));
   }

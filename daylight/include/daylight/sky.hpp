@@ -14,6 +14,15 @@
 // FromDiffuseIlluminance path, Lz = Dv / (Dv/Lz)), and the sun's E_vn is the Perez 1990 direct
 // illuminance K_b·I_b (as SunIlluminanceModel::User would give it). Sky::perez() reports the conditions.
 //
+// Tabulated sky (SkyModelKind::Tabulated, sky_map.hpp): an HDR map with its sun separated. L/Lz is the
+// map over its zenith value; the zenith luminance is the map's (ZenithLuminanceModel::Automatic, pixel
+// values taken as cd/m²), a user value (User: the map scaled to it) or from a given Dv
+// (FromDiffuseIlluminance); Igawa, Krochmann–Seidl and Karayel are refused. The sun: E_vn the map's
+// separated sun (SkyMapSun; 0 when it has none) unless SunIlluminanceModel::User; its direction the map's
+// (SkySpec::sun_direction_from_map, default) or the sun angles given to the Sky (the map quantises the
+// sun to its pixels; a caller with the exact sun gives it). Dv/Lz and illuminance(n) come from the map's
+// own quadrature (sky_map.hpp), not the adaptive integration.
+//
 // Cost: the constructor integrates Dv/Lz once (adaptive, see SkySpec::integration_tolerance; ~0.3 ms for a
 // Perez sky) unless the caller gives it (a table, or SkyBasisProjector::make_sky's patch quadrature);
 // luminance evaluation is a few exp/atan2 calls; SkyProjector::project is one evaluation per quadrature
@@ -66,6 +75,10 @@ struct SkySpec {
   double ground_reflectance = 0.2;                 ///< ρ_g: [0, 1] (gensky default 0.2)
   /// Perez only: I_b, I_d [0, 1500] W/m², dew point [−90, 40] °C, day of year [0, 366] (perez.hpp).
   PerezInput perez;
+  /// Tabulated only: the map (shared, immutable; required there, ignored otherwise).
+  SkyMapPtr map;
+  /// Tabulated only: the sun's direction is the map's separated sun (true) or the angles given to the Sky.
+  bool sun_direction_from_map = true;
   /// Relative tolerance of the adaptive Dv/Lz integral ([1e-14, 1e-2]; the vertical and tilted planes
   /// use 1/100 of it). On the (pessimistic) estimate: the default 1e-7 gives Dv/Lz within 2e-10 of a
   /// 1e-12 reference for all 21 models and sun altitudes 0…90°, at 0.65 ms CPU per Sky on average (up to
@@ -75,6 +88,10 @@ struct SkySpec {
   /// Throws InvalidArgument naming the field, the value and the valid range.
   void validate() const;
 };
+
+/// Whether skies of this spec can have a direct sun: sky_model_has_sun, and for a Tabulated spec whether
+/// its map has a separated sun or the spec gives E_vn (SunIlluminanceModel::User, > 0).
+bool sky_spec_has_sun(const SkySpec& spec);
 
 // Unobstructed illuminance on a plane, by source: dl::IlluminanceParts (illuminance.hpp; its
 // interreflected_lx is 0 for an unobstructed plane).
@@ -135,7 +152,8 @@ class Sky {
   /// The Perez conditions of this sky (ε, Δ, bin, efficacies, illuminances, distribution guards) for a
   /// Perez spec, else nullptr.
   const PerezConditions* perez() const { return m_perez ? &*m_perez : nullptr; }
-  std::string model_name() const { return sky_model_name(m_spec.model, m_spec.cie_type); }
+  /// sky_model_name; "hdr:" + the map's name for a tabulated sky.
+  std::string model_name() const;
 
  private:
   void init(double dv_over_lz_sr);
@@ -162,6 +180,7 @@ class Sky {
 /// relative models use the sun on the horizon, so Dv/Lz(h < 0) = Dv/Lz(0).
 /// Perez: not tabulated. Its distribution depends on the sun through ε, Δ and the clearness bin, which
 /// jumps with the altitude; each Sky integrates its own Dv/Lz (at() = the Sky constructor, ~1 ms).
+/// Tabulated: not tabulated either (the map's Dv/Lz is one stored value).
 class SkySeries {
  public:
   /// step_deg in [0.05, 5]. Throws InvalidArgument for an invalid spec or step.

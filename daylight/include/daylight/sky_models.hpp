@@ -44,10 +44,13 @@
 
 #include "daylight/conventions.hpp"
 #include "daylight/perez.hpp"
+#include "daylight/sky_map.hpp"
 
 namespace dl {
 
-enum class SkyModelKind { CieGeneral, CieOvercast, CieClear, CieClearTurbid, Intermediate, PartlyOvercast, Uniform, Perez };
+/// Tabulated: an HDR environment map (sky_map.hpp), L/Lz = L_map(ω)/L_map(zenith); not separable, its
+/// extension below the horizon the mirror image (MirroredAltitude).
+enum class SkyModelKind { CieGeneral, CieOvercast, CieClear, CieClearTurbid, Intermediate, PartlyOvercast, Uniform, Perez, Tabulated };
 
 /// How a model is continued below the horizon for projection (see the header comment).
 enum class SkyExtension { MirroredGradation, Polynomial, Constant, MirroredAltitude };
@@ -106,10 +109,11 @@ double angle_between_rad(const Vec3& u, const Vec3& v);
 /// (the sun obscured, brightening at most), type 5 is the uniform sky and type 9 is "partly cloudy, with
 /// the obscured sun" [ISO15469, Table 1]: no sun. Types 6–8 and 10–15, the CIE clear skies, the
 /// intermediate sky (gensky +i) and the partly overcast sky have a sun. CIE overcast and uniform: none.
-/// Perez: a sun (its E_vn from the hour's direct normal irradiance, 0 when that is 0).
+/// Perez: a sun (its E_vn from the hour's direct normal irradiance, 0 when that is 0). Tabulated: a sun
+/// may be separated from the map (true here; dl::sky_spec_has_sun, sky.hpp, knows the map).
 bool sky_model_has_sun(SkyModelKind kind, int cie_type);
 
-/// Command-line name ("cie:12", "cie-overcast", "intermediate", "perez", ...).
+/// Command-line name ("cie:12", "cie-overcast", "intermediate", "perez", ..., "hdr" for Tabulated).
 std::string sky_model_name(SkyModelKind kind, int cie_type);
 
 /// Parses a command-line name as produced by sky_model_name(); throws InvalidArgument naming the value
@@ -127,6 +131,8 @@ class RelativeSkyModel {
   /// The Perez all-weather sky with coefficients `perez` (perez1993_distribution, normally for this sun's
   /// zenith angle) and the true sun position (as above).
   RelativeSkyModel(const PerezDistribution& perez, HorizontalAngles sun);
+  /// A tabulated sky (map non-null; InvalidArgument otherwise); `sun` is only recorded (the map is fixed).
+  RelativeSkyModel(SkyMapPtr map, HorizontalAngles sun);
 
   SkyModelKind kind() const { return m_kind; }
   int cie_type() const { return m_cie_type; }
@@ -137,6 +143,8 @@ class RelativeSkyModel {
   double model_sun_altitude_rad() const { return m_sun_altitude_rad; }
   /// The Perez coefficients and guard flags (kind() == Perez), else nullptr.
   const PerezDistribution* perez_distribution() const { return m_kind == SkyModelKind::Perez ? &m_perez : nullptr; }
+  /// The map of a Tabulated model, else nullptr.
+  const SkyMap* map() const { return m_kind == SkyModelKind::Tabulated ? m_map.get() : nullptr; }
 
   /// L/Lz for a unit direction at or above the horizon (z ≥ 0); 0 below the horizon (no sky there).
   double relative_luminance(const Vec3& unit_dir) const;
@@ -145,7 +153,7 @@ class RelativeSkyModel {
   /// indicatrix and a gradation (for the overcast and uniform skies F = 1): then separable() is true and
   /// relative_luminance(u) = indicatrix(u·s) · gradation(u_z) for u_z ≥ 0 (to rounding), so an evaluator
   /// can share Φ along rows of equal Z. χ from cos χ by acos, or atan2 of the sine where cos χ > 0.9999.
-  bool separable() const { return m_kind != SkyModelKind::Intermediate; }
+  bool separable() const { return m_kind != SkyModelKind::Intermediate && m_kind != SkyModelKind::Tabulated; }
   double indicatrix(double cos_chi) const;  ///< F, including the zenith normalisation
   double gradation(double cos_Z) const;     ///< Φ, cos Z ∈ [0, 1]
   /// L/Lz on the whole sphere: the model above the horizon, its extension (header comment) below.
@@ -169,6 +177,8 @@ class RelativeSkyModel {
   double m_norm = 1.0;
   bool m_clamp_factors = false;  // Perez: each factor max(0, ·)
   PerezDistribution m_perez;
+  SkyMapPtr m_map;           // Tabulated
+  double m_map_zenith_cd_m2 = 1.0;
   // Matsuura intermediate sky: terms that depend on the sun only.
   double m_z1_sun = 0.0;   // 1.35·sin(2.6 φsun + 0.316)
   double m_z2_sun = 0.0;   // φsun − 0.008

@@ -176,7 +176,7 @@ StudyResult run_study(const StudyInput& in, const std::function<bool(double)>& p
   // for sky models with a sun.
   t0 = std::chrono::steady_clock::now();
   c0 = std::clock();
-  const bool sky_has_sun_model = sky_model_has_sun(in.sky.model, in.sky.cie_type);
+  const bool sky_has_sun_model = sky_spec_has_sun(in.sky);
   std::unique_ptr<SunBounceGather> gather;
   SunSettings sun_settings;
   sun_settings.disc_samples = in.settings.sun_disc_samples;
