@@ -147,6 +147,12 @@ int run(Options& o) {
   }
 
   const fs::path out = o.out;
+  if (spec.model == dl::SkyModelKind::Tabulated) {
+    // An hdr: map is one instant: every frame's sun (its time's) lights the fixed map with the map's E_vn.
+    if (o.clear_sky_index_per_frame) throw dl::InvalidArgument("--sky-from-clear-sky-index does not apply to --sky hdr:");
+    apps::check_hdr_sun(spec, o.sky, apps::resolve_sun_at(o.sun, o.sun.instant(times.front()), 0).angles,
+                        "the first frame (" + times.front() + ")");
+  }
   std::error_code ec;
   fs::create_directories(out, ec);
   if (ec) throw std::runtime_error("cannot create output directory '" + out.string() + "': " + ec.message());

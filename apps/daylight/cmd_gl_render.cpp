@@ -332,8 +332,8 @@ int run(Options& o) {
   dl::require_in_range("--display-max", o.display_max_cd_m2, 1.0, 1e4, "cd/m2");
   if ((o.camera_position.empty()) != (o.camera_target.empty()))
     throw dl::InvalidArgument("--camera-position and --camera-target go together");
-  const dl::SkySpec spec = o.sky.spec();
-  const apps::ResolvedSun sun = apps::resolve_sun(o.sun);
+  dl::SkySpec spec = o.sky.spec();
+  const apps::ResolvedSun sun = apps::resolve_sky_sun(spec, o.sky, o.sun);
   const dl::Sky sky(spec, sun.angles, sun.earth_sun_distance_au, sun.angular_radius_rad);
   o.scene.validate();
   dl::require_in_range("--paths", o.paths, 1, 100'000'000);

@@ -89,6 +89,7 @@ struct Viewer {
   // what changed
   bool lighting_dirty = true, scene_dirty = false, tone_dirty = true, redraw = true;
   std::optional<dl::Sky> sky;
+  std::optional<dl::SkySpec> base_spec;  // the options' sky, built once (an hdr: map is read once)
   std::optional<dl::SkySeries> series;  // Dv/Lz tabulated per sky model: a frame's Sky costs µs
   std::size_t series_sky_index = static_cast<std::size_t>(-1);
   std::optional<apps::ResolvedSun> sun;
@@ -105,9 +106,10 @@ dl::Vec3 camera_position(const Viewer& v) {
 
 void update_lighting(Viewer& v) {
   const auto t0 = std::chrono::steady_clock::now();
-  dl::SkySpec spec = v.o->sky.spec();
-  dl::parse_sky_model_name(sky_names(v.o->sky.sky == "perez")[v.sky_index], spec.model, spec.cie_type);
-  if (spec.cie_type == 0) spec.cie_type = 12;
+  dl::SkySpec spec = *v.base_spec;
+  const bool map = spec.model == dl::SkyModelKind::Tabulated;  // K does not cycle an hdr: sky
+  if (!map) dl::parse_sky_model_name(sky_names(v.o->sky.sky == "perez")[v.sky_index], spec.model, spec.cie_type);
+  if (!map && spec.cie_type == 0) spec.cie_type = 12;
   if (v.has_place) {
     v.sun = apps::resolve_sun_at(v.o->sun, dl::Instant::from_jd_ut(v.jd_ut, v.o->sun.delta_t_s), v.utc_offset_min);
   } else {
@@ -278,13 +280,14 @@ int run(Options& o) {
   v.o = &o;
   v.tone = render::parse_tone_operator(o.tone);
   {
-    dl::SkySpec spec = o.sky.spec();  // validates the sky options
+    v.base_spec = o.sky.spec();  // validates the sky options
+    const dl::SkySpec& spec = *v.base_spec;
     const std::string name = dl::sky_model_name(spec.model, spec.cie_type);
     const auto& names = sky_names(spec.model == dl::SkyModelKind::Perez);
     const auto it = std::find(names.begin(), names.end(), name);
     v.sky_index = it == names.end() ? 11 : static_cast<std::size_t>(it - names.begin());
   }
-  const apps::ResolvedSun sun0 = apps::resolve_sun(o.sun);
+  const apps::ResolvedSun sun0 = apps::resolve_sky_sun(*v.base_spec, o.sky, o.sun);
   v.has_place = sun0.position.has_value();
   if (v.has_place) {
     v.jd_ut = sun0.instant->jd_ut;

@@ -164,8 +164,8 @@ int run(const Options& o) {
   if (o.format != "text" && o.format != "json" && o.format != "csv")
     throw dl::InvalidArgument("--format = '" + o.format + "' is not one of text, json, csv");
   const dl::sh::Window window = parse_window(o.window);
-  const dl::SkySpec spec = o.sky.spec();
-  const apps::ResolvedSun sun = apps::resolve_sun(o.sun);
+  dl::SkySpec spec = o.sky.spec();
+  const apps::ResolvedSun sun = apps::resolve_sky_sun(spec, o.sky, o.sun);
   const dl::Sky sky(spec, sun.angles, sun.earth_sun_distance_au, sun.angular_radius_rad);
 
   if (!o.directions.empty()) {
@@ -188,6 +188,26 @@ int run(const Options& o) {
   r.add("diffuse_horizontal_illuminance_lx", sky.horizontal_sky_illuminance_lx(), "lx");
   r.add("dv_over_lz_sr", sky.diffuse_to_zenith_ratio_sr(), "sr");
   r.add("sun_normal_illuminance_lx", sky.sun_normal_illuminance_lx(), "lx");
+  if (const dl::SkyMap* map = sky.relative_model().map()) {
+    // The HDR map (daylight/sky_map.hpp): projection, size and the separated sun.
+    const dl::SkyMapSun& ms = map->sun();
+    r.add("hdr_projection", dl::to_string(map->projection()));
+    r.add("hdr_width_px", map->width());
+    r.add("hdr_height_px", map->height());
+    r.add("hdr_north_deg", dl::rad_to_deg(map->north_rad()), "deg");
+    r.add("hdr_map_zenith_luminance_cd_m2", map->zenith_luminance_cd_m2(), "cd/m2");
+    r.add("hdr_map_diffuse_horizontal_illuminance_lx", map->horizontal_illuminance_lx(), "lx");
+    r.add("hdr_sun_quantile_cd_m2", ms.quantile_cd_m2, "cd/m2");
+    r.add("hdr_sun_threshold_cd_m2", ms.threshold_cd_m2, "cd/m2");
+    r.add("hdr_sun_found", ms.found);
+    if (ms.found) {
+      r.add("hdr_sun_found_altitude_deg", dl::rad_to_deg(ms.angles.altitude_rad), "deg");
+      r.add("hdr_sun_found_azimuth_deg", dl::rad_to_deg(ms.angles.azimuth_rad), "deg");
+      r.add("hdr_sun_map_normal_illuminance_lx", ms.normal_illuminance_lx, "lx");
+      r.add("hdr_sun_region_pixels", ms.pixels);
+      r.add("hdr_sun_region_solid_angle_sr", ms.solid_angle_sr, "sr");
+    }
+  }
   if (const dl::PerezConditions* pc = sky.perez()) {
     // The Perez conditions (daylight/perez.hpp): inputs, ε, Δ, bin, W, the 1990 efficacies and illuminances.
     r.add("perez_direct_normal_irradiance_w_m2", pc->input.direct_normal_irradiance_W_m2, "W/m2");

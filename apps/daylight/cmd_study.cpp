@@ -94,7 +94,7 @@ int run(Options o) {
   o.sensors.validate(o.frame, /*required=*/true);
   const dl::UpAxis up = o.frame.up_axis();
   const double north_rad = o.frame.north_rad();
-  const dl::SkySpec sky = o.sky.spec();
+  dl::SkySpec sky = o.sky.spec();
   (void)o.sun.location();
   (void)o.sun.atmosphere();
   (void)o.sun.sun_algorithm();
@@ -110,6 +110,11 @@ int run(Options o) {
   }
   if (times.empty()) throw dl::InvalidArgument("no times: give --time T[,T...] or --from/--to/--step");
   for (const auto& t : times) (void)dl::parse_iso8601(t);
+  // An hdr: map is one instant: each time's sun (from --lat/--lon and the time) lights it with the map's
+  // E_vn; a warning when the map's own sun is far from the first time's.
+  if (sky.model == dl::SkyModelKind::Tabulated)
+    apps::check_hdr_sun(sky, o.sky, apps::resolve_sun_at(o.sun, o.sun.instant(times.front()), 0).angles,
+                        "--time " + times.front());
   for (double t : o.df_thresholds_pct) dl::require_in_range("--df-thresholds", t, 0.0, 100.0, "%");
   for (double t : o.lux_thresholds) dl::require_in_range("--lux-thresholds", t, 0.0, 2e5, "lx");
   if (o.df_target_pct) dl::require_in_range("--df-target", *o.df_target_pct, 0.0, 100.0, "%");

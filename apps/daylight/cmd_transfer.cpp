@@ -137,12 +137,12 @@ int run(Options o) {
   const bool illuminance = sensor_sources == 1 && !o.no_illuminance && shard_count == 1;
   std::unique_ptr<dl::Sky> sky;
   if (illuminance) {
-    const dl::SkySpec spec = o.sky.spec();
+    dl::SkySpec spec = o.sky.spec();
     apps::ResolvedSun sun;
-    if (!o.sun.has_location() && !o.sun.has_angles() && !dl::sky_model_has_sun(spec.model, spec.cie_type)) {
+    if (!o.sun.has_location() && !o.sun.has_angles() && !dl::sky_spec_has_sun(spec)) {
       sun.angles = {dl::kHalfPi, 0.0};  // irrelevant to a sky without a sun
     } else {
-      sun = apps::resolve_sun(o.sun);
+      sun = apps::resolve_sky_sun(spec, o.sky, o.sun);
     }
     sky = std::make_unique<dl::Sky>(spec, sun.angles, sun.earth_sun_distance_au, sun.angular_radius_rad);
   }

@@ -10,11 +10,13 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "daylight/sh.hpp"
 #include "daylight/sky.hpp"
+#include "daylight/sky_map.hpp"
 
 using namespace dl;
 
@@ -34,6 +36,64 @@ double dot_n(const std::vector<double>& L, const std::vector<double>& T, int ban
   double s = 0.0;
   for (int i = 0; i < bands * bands; ++i) s += L[static_cast<std::size_t>(i)] * T[static_cast<std::size_t>(i)];
   return kPi * s;
+}
+
+// The cost of an HDR map as a sky (sky_map.hpp): a 1024 × 512 latitude-longitude map of the CIE 12 sky with
+// its sun in one pixel (as `daylight sky --exr` writes it) → SkyMap (validation, sun separation, Dv
+// integral), a Sky of it, one SH projection (SkyProjector at 5 bands, its default 24 × 48 nodes), one
+// vertical illuminance (the map's quadrature).
+void hdr_map_table(bool quick) {
+  SkySpec cie;
+  cie.cie_type = 12;
+  const Sky truth(cie, {deg_to_rad(35.0), deg_to_rad(160.0)});
+  SkyMapImage img;
+  img.width = 1024;
+  img.height = 512;
+  img.luminance_cd_m2.resize(1024u * 512u);
+  for (int y = 0; y < 512; ++y)
+    for (int x = 0; x < 1024; ++x)
+      img.luminance_cd_m2[static_cast<std::size_t>(y) * 1024u + static_cast<std::size_t>(x)] = static_cast<float>(
+          truth.luminance_cd_m2(direction_from_horizontal(kHalfPi - kPi * (y + 0.5) / 512, kTwoPi * (x + 0.5) / 1024)));
+  {
+    const int y = static_cast<int>((kHalfPi - truth.sun().altitude_rad) / kPi * 512);
+    const int x = static_cast<int>(truth.sun().azimuth_rad / kTwoPi * 1024);
+    const double omega = kTwoPi / 1024 * (std::sin(kHalfPi - kPi * y / 512) - std::sin(kHalfPi - kPi * (y + 1) / 512));
+    img.luminance_cd_m2[static_cast<std::size_t>(y) * 1024u + static_cast<std::size_t>(x)] +=
+        static_cast<float>(truth.sun_normal_illuminance_lx() / omega);
+  }
+  const int reps = quick ? 2 : 5;
+  double w0 = wall_seconds(), c0 = cpu_seconds();
+  SkyMapPtr map;
+  for (int r = 0; r < reps; ++r) map = std::make_shared<const SkyMap>(img);
+  const double build_wall = (wall_seconds() - w0) * 1e3 / reps, build_cpu = (cpu_seconds() - c0) * 1e3 / reps;
+  SkySpec spec;
+  spec.model = SkyModelKind::Tabulated;
+  spec.map = map;
+  w0 = wall_seconds();
+  c0 = cpu_seconds();
+  const Sky sky(spec, truth.sun());
+  const double sky_wall = (wall_seconds() - w0) * 1e3, sky_cpu = (cpu_seconds() - c0) * 1e3;
+  const SkyProjector projector(5);
+  std::vector<double> c(25), scratch(projector.scratch_size());
+  const int frames = quick ? 200 : 2000;
+  w0 = wall_seconds();
+  c0 = cpu_seconds();
+  for (int f = 0; f < frames; ++f) projector.project(sky, c, scratch);
+  const double sh_wall = (wall_seconds() - w0) * 1e6 / frames, sh_cpu = (cpu_seconds() - c0) * 1e6 / frames;
+  w0 = wall_seconds();
+  c0 = cpu_seconds();
+  const double Ev = sky.vertical_illuminance(truth.sun().azimuth_rad).sky_lx;
+  const double ev_wall = (wall_seconds() - w0) * 1e3, ev_cpu = (cpu_seconds() - c0) * 1e3;
+  const double Ev_ref = truth.vertical_illuminance(truth.sun().azimuth_rad).sky_lx;
+  std::printf("\n## HDR map as a sky (1024 x 512 latitude-longitude, CIE 12, sun 35/160 deg)\n\n"
+              "| step | wall | CPU | note |\n|---|---|---|---|\n");
+  std::printf("| SkyMap (validate, separate the sun, Dv) | %.1f ms | %.1f ms | sun %d px, E_vn %.6g vs %.6g lx |\n",
+              build_wall, build_cpu, map->sun().pixels, map->sun().normal_illuminance_lx, truth.sun_normal_illuminance_lx());
+  std::printf("| Sky of the map | %.3f ms | %.3f ms | Dv %.6g vs %.6g lx |\n", sky_wall, sky_cpu,
+              sky.horizontal_sky_illuminance_lx(), truth.horizontal_sky_illuminance_lx());
+  std::printf("| SH projection, 5 bands (%zu nodes) | %.1f us | %.1f us | |\n", projector.scratch_size(), sh_wall, sh_cpu);
+  std::printf("| vertical illuminance (map quadrature) | %.1f ms | %.1f ms | %.6g vs %.6g lx (%+.1e) |\n", ev_wall,
+              ev_cpu, Ev, Ev_ref, Ev / Ev_ref - 1.0);
 }
 
 }  // namespace
@@ -190,5 +250,6 @@ int main(int argc, char** argv) {
       std::printf("| %s | %.1f | %.2f | %.2f | %.12f | %.1e |\n", sky_model_name(m.kind, m.type).c_str(), alt, wall, cpu,
                   value, value / ref - 1.0);
     }
+  hdr_map_table(quick);
   return 0;
 }

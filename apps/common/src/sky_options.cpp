@@ -1,6 +1,9 @@
 #include "apps/sky_options.hpp"
 
 #include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <memory>
 #include <sstream>
 
 #include "apps/csv.hpp"
@@ -38,9 +41,162 @@ void SkyOptions::add_to(CLI::App& app, const std::string& default_sky) {
   app.add_option("--dew-point", dew_point_c,
                  "Dew point T_d for --sky perez (precipitable water W = exp(0.07 T_d − 0.075) cm), °C, [−90, 40]; "
                  "default 11 (Radiance gendaymtx, W ≈ 2 cm)");
+  app.add_option("--hdr-projection", hdr_projection,
+                 "Projection of --sky hdr:FILE.exr: latlong (default; equirectangular as `daylight sky --exr` "
+                 "writes it: x = azimuth from north at the left edge, y = altitude +90 top to −90) or fisheye "
+                 "(angular/equidistant sky camera looking up, 180° circle in a square image, east left of north)");
+  app.add_option("--hdr-north-deg", hdr_north_deg,
+                 "Image direction of north for hdr:, degrees [−360, 360], default 0: latlong, the image azimuth "
+                 "(360°·x/width) of north; fisheye, the angle of north from the image top, counter-clockwise");
+  app.add_option("--hdr-horizontal-illuminance", hdr_horizontal_illuminance_lx,
+                 "Scale an hdr: map (sky and separated sun) so that its global horizontal illuminance "
+                 "Dv + E_vn·sin h = LX, lx, [0, 2.5e5] (--diffuse-illuminance scales it to a sky-only Dv; "
+                 "default: pixel values are cd/m²)");
+}
+
+std::string SkyOptions::hdr_file() const { return sky.rfind("hdr:", 0) == 0 ? sky.substr(4) : std::string(); }
+
+dl::SkyMapPtr load_sky_map(const std::string& path, dl::SkyMapProjection projection, double north_rad,
+                           bool projection_given) {
+  const std::string what = "--sky hdr:" + path;
+  if (path.empty()) throw InvalidArgument("--sky hdr: needs a file name (hdr:FILE.exr)");
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw InvalidArgument(what + ": no such file");
+  ExrImage img;
+  try {
+    img = read_exr(path);
+  } catch (const std::exception& e) {
+    throw InvalidArgument(what + ": not a readable OpenEXR image (" + e.what() + ")");
+  }
+  if (const auto q = img.attributes.find("daylight.quantity"); q != img.attributes.end() && q->second != "luminance")
+    throw InvalidArgument(what + ": daylight.quantity = '" + q->second + "', a sky map must hold luminance (cd/m2)");
+  if (const auto p = img.attributes.find("daylight.projection");
+      p != img.attributes.end() && p->second.rfind("latitude-longitude", 0) == 0 && projection_given &&
+      projection != dl::SkyMapProjection::LatLong)
+    throw InvalidArgument(what + ": the file records daylight.projection = latitude-longitude, not --hdr-projection " +
+                          dl::to_string(projection));
+  if (img.width > 16384 || img.height > 16384)
+    throw InvalidArgument(what + ": " + std::to_string(img.width) + " × " + std::to_string(img.height) +
+                          " pixels; at most 16384 per side");
+  dl::SkyMapImage m;
+  m.width = img.width;
+  m.height = img.height;
+  m.projection = projection;
+  m.north_rad = north_rad;
+  m.name = path;
+  const std::size_t n = static_cast<std::size_t>(img.width) * static_cast<std::size_t>(img.height);
+  m.luminance_cd_m2.resize(n);
+  if (img.Y) {
+    std::copy(img.Y->data(), img.Y->data() + n, m.luminance_cd_m2.begin());
+  } else if (img.rgb) {
+    // [ITU-R BT.709-6, item 3.3] luminance of linear Rec. 709 (= sRGB, IEC 61966-2-1) primaries.
+    const render::Rgb* p = img.rgb->data();
+    for (std::size_t k = 0; k < n; ++k)
+      m.luminance_cd_m2[k] = static_cast<float>(0.2126 * static_cast<double>(p[k].r) +
+                                                0.7152 * static_cast<double>(p[k].g) +
+                                                0.0722 * static_cast<double>(p[k].b));
+  } else {
+    throw InvalidArgument(what + ": the EXR has neither a Y channel nor R, G, B channels");
+  }
+  const auto alt = img.attributes.find("daylight.sun_altitude_deg");
+  const auto az = img.attributes.find("daylight.sun_azimuth_deg");
+  if (alt != img.attributes.end() && az != img.attributes.end()) {
+    try {
+      const double a = std::stod(alt->second), z = std::stod(az->second);
+      if (std::isfinite(a) && std::isfinite(z) && std::abs(a) <= 90.0)
+        m.recorded_sun = dl::HorizontalAngles{dl::deg_to_rad(a), dl::wrap_two_pi(dl::deg_to_rad(z))};
+    } catch (const std::exception&) {
+      // an unparsable record is no record
+    }
+  }
+  return std::make_shared<const dl::SkyMap>(std::move(m));
+}
+
+namespace {
+
+dl::SkySpec hdr_spec(const SkyOptions& o, const std::string& file) {
+  const auto refuse = [&](bool given, const char* option) {
+    if (given) throw InvalidArgument(std::string(option) + " does not apply to --sky hdr:" + file);
+  };
+  refuse(!o.zenith_model.empty(), "--zenith-model");
+  refuse(o.clear_sky_index.has_value(), "--clear-sky-index");
+  refuse(o.turbidity.has_value(), "--turbidity");
+  refuse(o.dni_W_m2.has_value(), "--dni");
+  refuse(o.dhi_W_m2.has_value(), "--dhi");
+  refuse(o.dew_point_c.has_value(), "--dew-point");
+  const int level_options = (o.zenith_luminance_cd_m2 ? 1 : 0) + (o.diffuse_illuminance_lx ? 1 : 0) +
+                            (o.hdr_horizontal_illuminance_lx ? 1 : 0);
+  if (level_options > 1)
+    throw InvalidArgument("give only one of --zenith-luminance, --diffuse-illuminance, --hdr-horizontal-illuminance");
+  if (o.zenith_luminance_cd_m2) dl::require_in_range("--zenith-luminance", *o.zenith_luminance_cd_m2, 0.0, 1e6, "cd/m2");
+  if (o.diffuse_illuminance_lx) dl::require_in_range("--diffuse-illuminance", *o.diffuse_illuminance_lx, 0.0, 2e5, "lx");
+  if (o.hdr_horizontal_illuminance_lx)
+    dl::require_in_range("--hdr-horizontal-illuminance", *o.hdr_horizontal_illuminance_lx, 0.0, 2.5e5, "lx");
+  if (o.sun_illuminance_lx) dl::require_in_range("--sun-illuminance", *o.sun_illuminance_lx, 0.0, 1.5e5, "lx");
+  dl::require_in_range("--ground-reflectance", o.ground_reflectance, 0.0, 1.0);
+  const double north_deg = o.hdr_north_deg.value_or(0.0);
+  dl::require_in_range("--hdr-north-deg", north_deg, -360.0, 360.0, "deg");
+  const dl::SkyMapProjection projection =
+      o.hdr_projection.empty() ? dl::SkyMapProjection::LatLong
+                               : dl::parse_sky_map_projection(o.hdr_projection, "--hdr-projection");
+
+  dl::SkySpec s;
+  s.model = dl::SkyModelKind::Tabulated;
+  s.cie_type = 0;
+  s.map = load_sky_map(file, projection, dl::deg_to_rad(north_deg), !o.hdr_projection.empty());
+  s.ground_reflectance = o.ground_reflectance;
+  calibrate_hdr(s, o, std::max(0.0, s.map->sun().direction.z));
+  return s;
+}
+
+}  // namespace
+
+void calibrate_hdr(dl::SkySpec& s, const SkyOptions& o, double sin_sun_altitude) {
+  if (s.model != dl::SkyModelKind::Tabulated || !s.map) return;
+  const dl::SkyMap& map = *s.map;
+  const double E_vn = map.sun().normal_illuminance_lx;
+  const double sin_h = std::max(0.0, sin_sun_altitude);
+  std::optional<double> k;  // one factor for the whole map
+  if (o.zenith_luminance_cd_m2) k = *o.zenith_luminance_cd_m2 / map.zenith_luminance_cd_m2();
+  if (o.diffuse_illuminance_lx) k = *o.diffuse_illuminance_lx / map.horizontal_illuminance_lx();
+  if (o.hdr_horizontal_illuminance_lx) {
+    // Dv and E_vn·sin h both scale with k; a given --sun-illuminance stays and the sky takes the rest.
+    const double target = *o.hdr_horizontal_illuminance_lx;
+    if (o.sun_illuminance_lx) {
+      const double sky_part = target - *o.sun_illuminance_lx * sin_h;
+      if (!(sky_part >= 0.0))
+        throw InvalidArgument("--hdr-horizontal-illuminance = " + dl::format_value(target) +
+                              " lx is less than the sun's horizontal part " +
+                              dl::format_value(*o.sun_illuminance_lx * sin_h) + " lx of --sun-illuminance");
+      k = sky_part / map.horizontal_illuminance_lx();
+    } else {
+      k = target / (map.horizontal_illuminance_lx() + E_vn * sin_h);
+    }
+  }
+  s.zenith_model = dl::ZenithLuminanceModel::Automatic;
+  s.sun_model = dl::SunIlluminanceModel::LinkeTurbidity;
+  if (k) {
+    s.zenith_model = dl::ZenithLuminanceModel::User;
+    s.zenith_luminance_cd_m2 = *k * map.zenith_luminance_cd_m2();
+    if (E_vn > 0.0) {
+      s.sun_model = dl::SunIlluminanceModel::User;
+      s.sun_normal_illuminance_lx = *k * E_vn;
+    }
+  }
+  if (o.sun_illuminance_lx) {
+    s.sun_model = dl::SunIlluminanceModel::User;
+    s.sun_normal_illuminance_lx = *o.sun_illuminance_lx;
+  }
+  s.validate();
 }
 
 dl::SkySpec SkyOptions::spec() const {
+  if (const std::string file = hdr_file(); !file.empty() || sky == "hdr:") return hdr_spec(*this, file);
+  if (!hdr_projection.empty() || hdr_north_deg || hdr_horizontal_illuminance_lx)
+    throw InvalidArgument(std::string(!hdr_projection.empty() ? "--hdr-projection"
+                                      : hdr_north_deg         ? "--hdr-north-deg"
+                                                              : "--hdr-horizontal-illuminance") +
+                          " is only for --sky hdr:FILE.exr (sky is " + sky + ")");
   dl::SkySpec s;
   dl::parse_sky_model_name(sky, s.model, s.cie_type);
   int level_options = (zenith_luminance_cd_m2 ? 1 : 0) + (diffuse_illuminance_lx ? 1 : 0) + (zenith_model.empty() ? 0 : 1);
@@ -175,6 +331,60 @@ ResolvedSun resolve_sun(const SunOptions& o) {
     throw InvalidArgument("the sun needs --lat, --lon and --time, or --sun-altitude and --sun-azimuth");
   const auto civil = dl::parse_iso8601(o.time);
   return resolve_sun_at(o, o.instant(o.time), civil.utc_offset_min);
+}
+
+namespace {
+std::string angles_text(const dl::HorizontalAngles& a) {
+  return "altitude " + dl::format_value(std::round(dl::rad_to_deg(a.altitude_rad) * 1000.0) / 1000.0) +
+         "°, azimuth " + dl::format_value(std::round(dl::rad_to_deg(a.azimuth_rad) * 1000.0) / 1000.0) + "°";
+}
+double degrees_apart(const dl::HorizontalAngles& a, const dl::HorizontalAngles& b) {
+  return dl::rad_to_deg(dl::angle_between_rad(dl::direction_from_horizontal(a), dl::direction_from_horizontal(b)));
+}
+}  // namespace
+
+void check_hdr_sun(dl::SkySpec& spec, const SkyOptions& sky, const dl::HorizontalAngles& sun, const std::string& what) {
+  if (spec.model != dl::SkyModelKind::Tabulated || !spec.map) return;
+  spec.sun_direction_from_map = false;
+  calibrate_hdr(spec, sky, std::sin(sun.altitude_rad));
+  const dl::SkyMapSun& found = spec.map->sun();
+  if (!found.found) return;
+  const double apart = degrees_apart(found.angles, sun);
+  if (apart > kHdrSunWarningDeg)
+    std::cerr << "daylight: warning: hdr:" << spec.map->name() << ": the sun found in the map ("
+              << angles_text(found.angles) << ") is " << dl::format_value(std::round(apart * 100.0) / 100.0)
+              << "° from the sun of " << what << " (" << angles_text(sun) << "); using the latter\n";
+}
+
+ResolvedSun resolve_sky_sun(dl::SkySpec& spec, const SkyOptions& sky, const SunOptions& o) {
+  if (spec.model != dl::SkyModelKind::Tabulated || !spec.map) return resolve_sun(o);
+  if (o.has_angles() || !o.time.empty() || o.has_location()) {
+    ResolvedSun r = resolve_sun(o);
+    check_hdr_sun(spec, sky, r.angles, "the sun options");
+    return r;
+  }
+  spec.sun_direction_from_map = false;
+  const dl::SkyMap& map = *spec.map;
+  ResolvedSun r;
+  r.angles = {dl::kHalfPi, 0.0};
+  if (!map.sun().found) {
+    if (spec.sun_model == dl::SunIlluminanceModel::User && spec.sun_normal_illuminance_lx > 0.0)
+      throw InvalidArgument("--sun-illuminance with hdr:" + map.name() +
+                            ", which has no sun region, needs the sun's direction: --sun-altitude/--sun-azimuth "
+                            "or --lat/--lon/--time");
+    return r;
+  }
+  r.angles = map.sun().angles;
+  if (const auto& rec = map.recorded_sun()) {
+    const double apart = degrees_apart(*rec, map.sun().angles);
+    if (apart <= kHdrSunWarningDeg) r.angles = *rec;  // the exact sun; the centroid is quantised to pixels
+    else
+      std::cerr << "daylight: warning: hdr:" << map.name() << ": the sun found in the map ("
+                << angles_text(map.sun().angles) << ") is " << dl::format_value(std::round(apart * 100.0) / 100.0)
+                << "° from the sun the file records (" << angles_text(*rec) << "); using the found sun\n";
+  }
+  calibrate_hdr(spec, sky, std::sin(r.angles.altitude_rad));
+  return r;
 }
 
 double parse_duration_s(const std::string& text, const std::string& what) {

@@ -138,6 +138,10 @@ SkyShaderParams sky_shader_params(const dl::Sky& sky) {
       normalise_at_zenith(p);
       return p;
     }
+    case dl::SkyModelKind::Tabulated:
+      // The renderer has no map texture: the background of an HDR sky is the uniform sky of the same
+      // horizontal illuminance, L = Dv/π (the lighting, SH and sun, is the map's).
+      return uniform_sky_params(sky.horizontal_sky_illuminance_lx() / dl::kPi, lg);
     case dl::SkyModelKind::Uniform:
     default: return uniform_sky_params(lz, lg);
   }

@@ -60,7 +60,8 @@ SkyShaderParams uniform_sky_params(double zenith_luminance_cd_m2, double ground_
 
 /// The background of a dl::Sky: its model (RelativeSkyModel kind and CIE type), the model's sun
 /// direction (altitude clamped to [0, π/2], sky_models.hpp), Lz and L_g. Agrees with
-/// Sky::luminance_cd_m2 (a test checks it at sampled directions).
+/// Sky::luminance_cd_m2 (a test checks it at sampled directions). A tabulated (HDR map) sky is drawn as
+/// the uniform sky of its horizontal illuminance, L = Dv/π: the background has no map texture.
 SkyShaderParams sky_shader_params(const dl::Sky& sky);
 
 /// CPU mirror (double) of the GLSL: luminance in cd/m² of the background in unit direction `dir`
