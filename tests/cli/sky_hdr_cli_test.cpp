@@ -5,7 +5,9 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -35,6 +37,61 @@ nlohmann::json sky_json(const std::string& args) {
   EXPECT_EQ(r.status, 0) << args << "\n" << r.err;
   if (r.status != 0) return nlohmann::json::object();
   return nlohmann::json::parse(r.out);
+}
+
+// A minimal uncompressed scanline OpenEXR with one FLOAT channel "A" (no Y, no R,G,B), written byte by
+// byte [OpenEXR file layout: magic 20000630, version 2, attributes, line offset table, scanline blocks].
+void write_alpha_only_exr(const fs::path& path, int w, int h) {
+  std::string b;
+  auto i32 = [&](std::int32_t v) { b.append(reinterpret_cast<const char*>(&v), 4); };
+  auto f32 = [&](float v) { b.append(reinterpret_cast<const char*>(&v), 4); };
+  auto attr = [&](const std::string& name, const std::string& type, std::int32_t size) {
+    b += name;
+    b += '\0';
+    b += type;
+    b += '\0';
+    i32(size);
+  };
+  i32(20000630);
+  i32(2);
+  attr("channels", "chlist", 18 + 1);  // "A\0" + type + pLinear/reserved + sampling = 18, then the list's \0
+  b += "A";
+  b += '\0';
+  i32(2);  // FLOAT
+  b.append(4, '\0');
+  i32(1);
+  i32(1);
+  b += '\0';
+  attr("compression", "compression", 1);
+  b += '\0';
+  for (const char* window : {"dataWindow", "displayWindow"}) {
+    attr(window, "box2i", 16);
+    i32(0);
+    i32(0);
+    i32(w - 1);
+    i32(h - 1);
+  }
+  attr("lineOrder", "lineOrder", 1);
+  b += '\0';
+  attr("pixelAspectRatio", "float", 4);
+  f32(1.0f);
+  attr("screenWindowCenter", "v2f", 8);
+  f32(0.0f);
+  f32(0.0f);
+  attr("screenWindowWidth", "float", 4);
+  f32(1.0f);
+  b += '\0';
+  const std::size_t table = b.size(), block = 8 + 4 * static_cast<std::size_t>(w);
+  for (int y = 0; y < h; ++y) {
+    const std::uint64_t offset = table + 8 * static_cast<std::size_t>(h) + block * static_cast<std::size_t>(y);
+    b.append(reinterpret_cast<const char*>(&offset), 8);
+  }
+  for (int y = 0; y < h; ++y) {
+    i32(y);
+    i32(4 * w);
+    for (int x = 0; x < w; ++x) f32(1.0f);
+  }
+  std::ofstream(path, std::ios::binary) << b;
 }
 
 double rel(double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-300); }
@@ -224,6 +281,7 @@ TEST(SkyHdrCli, BadFilesFailWithOneLineNamingTheFile) {
   const std::string negative = write_Y("negative.exr", 64, 32, 100.0f, 7, -3.0f);
   const std::string black = write_Y("black.exr", 64, 32, 0.0f);
   const std::string ok = write_Y("ok.exr", 64, 32, 100.0f);
+  write_alpha_only_exr(dir / "alpha.exr", 16, 8);
   render::ImageF illum(64, 32);
   apps::write_exr(dir / "illuminance.exr", &illum, nullptr, {{"daylight.quantity", "illuminance"}});
   struct Case {
@@ -231,6 +289,7 @@ TEST(SkyHdrCli, BadFilesFailWithOneLineNamingTheFile) {
   } cases[] = {
       {"--sky 'hdr:" + (dir / "missing.exr").string() + "'", "missing.exr: no such file"},
       {"--sky 'hdr:" + text.string() + "'", "not a readable OpenEXR image"},
+      {"--sky 'hdr:" + (dir / "alpha.exr").string() + "'", "neither a Y channel nor R, G, B channels"},
       {"--sky 'hdr:" + nan_map + "'", "pixel (5, 1) luminance = nan"},
       {"--sky 'hdr:" + negative + "'", "pixel (7, 1) luminance = -3"},
       {"--sky 'hdr:" + black + "'", "black"},

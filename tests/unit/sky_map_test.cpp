@@ -117,7 +117,8 @@ void expect_same_illuminances(const dl::Sky& map_sky, const dl::Sky& truth, cons
     const dl::IlluminanceParts b = truth.vertical_illuminance(dl::deg_to_rad(az));
     EXPECT_LT(rel(a.sky_lx, b.sky_lx), kIlluminanceTolerance) << what << ": vertical sky, facing " << az;
     EXPECT_LT(rel(a.sky_lx + a.ground_lx, b.sky_lx + b.ground_lx), kIlluminanceTolerance) << what << ": with ground " << az;
-    if (b.sun_lx > 100.0) {
+    // The sun part where it is not grazing (cos > 0.2): the found sun is quantised to its pixel.
+    if (b.sun_lx > 0.2 * truth.sun_normal_illuminance_lx()) {
       EXPECT_LT(rel(a.sun_lx, b.sun_lx), 2.0 * kSunIlluminanceTolerance) << what << ": sun " << az;
     }
   }
@@ -150,6 +151,19 @@ TEST(SkyMap, LatLongClearSkyRoundTrip) {
   spec.sun_direction_from_map = false;
   const dl::Sky exact(spec, truth.sun());
   EXPECT_NEAR(dl::angle_between_rad(exact.sun_direction(), truth.sun_direction()), 0.0, 1e-12);
+}
+
+TEST(SkyMap, LatLongNorthRotation) {
+  // North at image azimuth 90° (a quarter of the width from the left edge): read with --hdr-north-deg 90
+  // it is the same sky; read with north 0 the sun (and the facades it lights) move by 90°.
+  const dl::Sky truth = cie_sky(12, 30.0, 100.0);
+  const dl::Sky sky = tabulated(std::make_shared<const dl::SkyMap>(latlong(truth, 512, 90.0)));
+  expect_same_illuminances(sky, truth, "cie:12 latlong 512 north 90");
+  EXPECT_LT(dl::rad_to_deg(dl::angle_between_rad(sky.sun_direction(), truth.sun_direction())), 0.75 * 360.0 / 512);
+  dl::SkyMapImage img = latlong(truth, 512, 90.0);
+  img.north_rad = 0.0;
+  const dl::SkyMap misread(std::move(img));
+  EXPECT_NEAR(dl::rad_to_deg(misread.sun().angles.azimuth_rad), 190.0, 0.75 * 360.0 / 512);
 }
 
 TEST(SkyMap, LatLongOvercastHasNoSunAndExactLevel) {

@@ -129,8 +129,10 @@ ExrImage read_exr(const fs::path& path) {
       fb.insert("G", Imf::Slice::Make(Imf::FLOAT, base + offsetof(render::Rgb, g), dw, xs, ys));
       fb.insert("B", Imf::Slice::Make(Imf::FLOAT, base + offsetof(render::Rgb, b), dw, xs, ys));
     }
-    file.setFrameBuffer(fb);
-    file.readPixels(dw.min.y, dw.max.y);
+    if (out.Y || out.rgb) {  // neither: the caller says what is missing (no frame buffer to read into)
+      file.setFrameBuffer(fb);
+      file.readPixels(dw.min.y, dw.max.y);
+    }
     for (auto it = header.begin(); it != header.end(); ++it)
       if (const auto* s = dynamic_cast<const Imf::StringAttribute*>(&it.attribute())) out.attributes[it.name()] = s->value();
     return out;

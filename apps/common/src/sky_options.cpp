@@ -1,6 +1,7 @@
 #include "apps/sky_options.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -75,9 +76,11 @@ dl::SkyMapPtr load_sky_map(const std::string& path, dl::SkyMapProjection project
       projection != dl::SkyMapProjection::LatLong)
     throw InvalidArgument(what + ": the file records daylight.projection = latitude-longitude, not --hdr-projection " +
                           dl::to_string(projection));
-  if (img.width > 16384 || img.height > 16384)
+  // dl::SkyMap keeps ~45 bytes per pixel while it separates the sun: at most 2^24 pixels (~750 MB).
+  if (img.width > 8192 || img.height > 8192 ||
+      static_cast<std::int64_t>(img.width) * img.height > (std::int64_t{1} << 24))
     throw InvalidArgument(what + ": " + std::to_string(img.width) + " × " + std::to_string(img.height) +
-                          " pixels; at most 16384 per side");
+                          " pixels; at most 8192 per side and 16777216 in all (e.g. 5760 × 2880, 4096 × 4096)");
   dl::SkyMapImage m;
   m.width = img.width;
   m.height = img.height;
@@ -89,7 +92,7 @@ dl::SkyMapPtr load_sky_map(const std::string& path, dl::SkyMapProjection project
   if (img.Y) {
     std::copy(img.Y->data(), img.Y->data() + n, m.luminance_cd_m2.begin());
   } else if (img.rgb) {
-    // [ITU-R BT.709-6, item 3.3] luminance of linear Rec. 709 (= sRGB, IEC 61966-2-1) primaries.
+    // [ITU-R-BT709, item 3.3] luminance of linear Rec. 709 (= sRGB, IEC 61966-2-1) primaries.
     const render::Rgb* p = img.rgb->data();
     for (std::size_t k = 0; k < n; ++k)
       m.luminance_cd_m2[k] = static_cast<float>(0.2126 * static_cast<double>(p[k].r) +

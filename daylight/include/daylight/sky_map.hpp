@@ -14,7 +14,7 @@
 //  - Fisheye: the angular (equidistant) fisheye of a sky camera looking up, 180° field of view, the circle
 //    inscribed in a square image (w = height, radius R = w/2, centre (w/2, w/2)): with (dx, dy) =
 //    ((x + ½ − w/2)/R, (y + ½ − w/2)/R), ρ = √(dx² + dy²) ≤ 1, the zenith angle is θ = ρ·π/2 [the
-//    equidistant projection r = f·θ, e.g. Kannala & Brandt 2006, eq. 3] and the image angle
+//    equidistant projection r = f·θ, KannalaBrandt2006, eq. 3] and the image angle
 //    ψ = atan2(−dx, −dy) (from the image top, counter-clockwise: a camera looking up sees east to the left
 //    of north), A = ψ − N. Pixel solid angle: dω = sin θ dθ dψ = (π/2)·sin(πρ/2)/ρ · dA/R², integrated
 //    over the pixel by 4×4 Gauss–Legendre points (16×16 midpoints, clipped at ρ = 1, for pixels on the

@@ -44,7 +44,8 @@ struct ExrImage {
 /// the path when the file cannot be written (no file is left behind).
 void write_exr(const std::filesystem::path& path, const render::ImageF* Y, const render::ImageRgbF* rgb,
                const ImageAttributes& attributes = {});
-/// Reads channels Y and R,G,B when present (others ignored) and all string attributes. Throws
+/// Reads channels Y and R,G,B when present (others ignored; a file with neither gives an ExrImage without
+/// pixels, its size and attributes only) and all string attributes. Throws
 /// std::runtime_error naming the path on failure.
 ExrImage read_exr(const std::filesystem::path& path);
 

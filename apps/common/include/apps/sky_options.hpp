@@ -23,7 +23,7 @@
 //                              azimuth (360° × x/width from the left edge) where north is; fisheye, the angle
 //                              of north from the image top, counter-clockwise (toward east, i.e. the left).
 //   Pixel values: cd/m² — channel Y when the file has one (as daylight writes), else the luminance of linear
-//   Rec. 709/sRGB primaries Y = 0.2126 R + 0.7152 G + 0.0722 B [ITU-R BT.709-6, item 3.3; IEC 61966-2-1].
+//   Rec. 709/sRGB primaries Y = 0.2126 R + 0.7152 G + 0.0722 B [ITU-R-BT709, item 3.3; IEC 61966-2-1].
 //   Calibration (at most one; the whole map, sky and separated sun, scaled by one factor):
 //     --diffuse-illuminance LX           so that the sky's unobstructed horizontal Dv = LX (sun excluded)
 //     --hdr-horizontal-illuminance LX    so that the global horizontal Dv + E_vn·sin h = LX, [0, 2.5e5]
@@ -35,6 +35,7 @@
 //   found sun is more than kHdrSunWarningDeg = 2° away), else the one the file's metadata records
 //   (daylight.sun_altitude_deg/azimuth_deg) when within 2° of the found sun, else the found centroid.
 //   A map with no sun region gives a sky without sun (unless --sun-illuminance and the sun options).
+//   Size: at most 8192 pixels per side and 2^24 in all (5760 × 2880 lat-long, 4096 × 4096 fisheye).
 //   Metadata used: daylight.quantity (refused unless luminance), daylight.projection (latitude-longitude
 //   refuses --hdr-projection fisheye), the recorded sun angles. Bad files fail with one line naming them.
 
