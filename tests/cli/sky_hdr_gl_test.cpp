@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 
@@ -60,4 +61,30 @@ TEST(SkyHdrRender, MapLightsTheSceneLikeTheAnalyticSky) {
   std::printf("render cube_on_ground 64x48: mean luminance analytic %.4f, hdr %.4f cd/m2, error %.4f %%\n", La, Lb,
               100.0 * (Lb - La) / La);
   EXPECT_NEAR(Lb, La, kMeanRelTol * La);
+}
+
+// animate and view take the same --sky hdr: (an hdr: map is one instant: each frame's sun lights the map).
+TEST(SkyHdrRender, AnimateAndViewRunWithAMap) {
+  const auto dir = cli_test::scratch("sky_hdr_animate");
+  const fs::path map = dir / "sky.exr";
+  auto r = cli_test::run_daylight("sky --sky cie:12 --lat 48.1 --lon 11.6 --time 2026-06-21T12:00:00+02:00 --exr '" +
+                                  map.string() + "' --exr-width 256");
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = cli_test::run_daylight("animate " + kScene + " --up z --lat 48.1 --lon 11.6 --from 2026-06-21T12:00:00+02:00 "
+                             "--to 2026-06-21T13:00:00+02:00 --step 1h --sky 'hdr:" + map.string() +
+                             "' --width 48 --height 32 --rays 16 --max-edge 4 --quiet --out '" + (dir / "anim").string() + "'");
+  if (r.status != 0 && r.err.find("EGL") != std::string::npos) GTEST_SKIP() << "no usable OpenGL context: " << r.err;
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;  // the first frame's sun is the map's
+  EXPECT_TRUE(fs::exists(dir / "anim" / "frame_0002.png"));
+  const std::string frames = cli_test::slurp(dir / "anim" / "frames.csv");
+  EXPECT_NE(frames.find("hdr:"), std::string::npos) << frames;
+  if (std::system("command -v xvfb-run >/dev/null 2>&1") != 0) GTEST_SKIP() << "xvfb-run is not installed";
+  r = cli_test::run_daylight("view " + kScene + " --up z --sky 'hdr:" + map.string() +
+                                 "' --rays 16 --max-edge 4 --frames 2 --width 160 --height 90",
+                             "xvfb-run -a ");
+  if (r.status != 0 && (r.err.find("GLFW") != std::string::npos || r.err.find("xvfb") != std::string::npos))
+    GTEST_SKIP() << "no usable X server / GL window under xvfb-run: " << r.err;
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("frame 2"), std::string::npos) << r.out;
 }
