@@ -264,7 +264,33 @@ SkyMap::SkyMap(SkyMapImage image)
     m_pole_cd_m2 = s / w;
     m_zenith_cd_m2 = m_pole_cd_m2;
   }
-  m_Dv_lx = integrate([](const Vec3& u) { return u.z; });
+  if (fisheye) {
+    m_Dv_lx = integrate([](const Vec3& u) { return u.z; });
+  } else {
+    // The weight cos Z does not depend on the azimuth, and the azimuthal mean of the periodic linear
+    // interpolant of a row is the mean of its pixels: Dv = 2π ∫ L̄(θ) cos θ sin θ dθ with L̄ piecewise
+    // linear in θ between the row centres (the pole value above row 0, constant below the last sky row),
+    // 4-point Gauss per interval — the same rule as integrate(), at the cost of one pass over the rows.
+    std::vector<double> mean(static_cast<std::size_t>(m_last_sky_row) + 1, 0.0);
+    for (int y = 0; y <= m_last_sky_row; ++y) {
+      for (int x = 0; x < w; ++x) mean[static_cast<std::size_t>(y)] += m_L[at(x, y, w)];
+      mean[static_cast<std::size_t>(y)] /= w;
+    }
+    auto row_theta = [&](int y) { return kPi * (y + 0.5) / h; };
+    auto interval = [&](double t0, double t1, double L0, double L1) {  // L linear from L0 at t0 to L1 at t1
+      double s = 0.0;
+      for (std::size_t q = 0; q < 4; ++q) {
+        const double u = 0.5 + 0.5 * kGl4x[q], theta = t0 + (t1 - t0) * u;
+        s += 0.5 * kGl4w[q] * ((1.0 - u) * L0 + u * L1) * std::cos(theta) * std::sin(theta);
+      }
+      return s * (t1 - t0);
+    };
+    double s = interval(0.0, row_theta(0), m_pole_cd_m2, mean[0]);
+    for (int y = 0; y < m_last_sky_row; ++y)
+      s += interval(row_theta(y), row_theta(y + 1), mean[static_cast<std::size_t>(y)], mean[static_cast<std::size_t>(y) + 1]);
+    if (row_theta(m_last_sky_row) < kHalfPi) s += interval(row_theta(m_last_sky_row), kHalfPi, mean.back(), mean.back());
+    m_Dv_lx = kTwoPi * s;
+  }
   if (!(m_Dv_lx > 0.0))
     throw InvalidArgument(m_name + ": the sky above the horizon is black (diffuse horizontal illuminance Dv = " +
                           format_value(m_Dv_lx) + " lx after removing the sun); no sky to use");

@@ -40,8 +40,11 @@
 // its solid angle Σ ω_i recorded. A sun clipped by the camera (a few × P) cannot be recovered: give
 // its E_vn (SkySpec::sun_normal_illuminance_lx) instead.
 //
-// Cost: building from a 1024×512 map ~50 ms (the solid-angle-weighted quantile sorts the sky pixels; the
-// exact integral of Dv); luminance evaluation one atan2 pair and a bilinear lookup.
+// Cost (tests/bench/sky_bench.cpp, shared 2-core machine, CPU time): building from a 1024×512 lat-long map
+// 75 ms (pixel directions and solid angles, the quantile's sort of the sky pixels, Dv from the row means);
+// a Sky of it 7 µs; an SH projection at 5 bands 62 µs; illuminance_lx 46 ms (2 M interpolant evaluations;
+// ~0.2 s for a 768² fisheye, whose Dv is integrated the same way). Luminance evaluation: two atan2 and
+// a bilinear lookup.
 
 #include <memory>
 #include <optional>
@@ -101,7 +104,7 @@ class SkyMap {
   /// Dv = ∫_{z≥0} L cos Z dω of the sun-free map [lx] (integral of the interpolant, header comment).
   double horizontal_illuminance_lx() const { return m_Dv_lx; }
   /// ∫_{z≥0} L max(n·ω, 0) dω of the sun-free map for a unit normal n [lx] (quadrature on the map's grid,
-  /// a few ms; exact for n = zenith).
+  /// tens of ms, see Cost; Dv itself for n = zenith).
   double illuminance_lx(const Vec3& unit_normal) const;
   const SkyMapSun& sun() const { return m_sun; }
 
