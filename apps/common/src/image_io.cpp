@@ -148,8 +148,10 @@ ExrImage read_exr(const fs::path& path) {
       render::ImageF& img = out.extra.emplace(name, render::ImageF(out.width, out.height)).first->second;
       fb.insert(name, Imf::Slice::Make(Imf::FLOAT, img.data(), dw, sizeof(float), sizeof(float) * row));
     }
-    file.setFrameBuffer(fb);
-    file.readPixels(dw.min.y, dw.max.y);
+    if (out.Y || out.rgb || !out.extra.empty()) {  // none: the caller says what is missing (nothing to read into)
+      file.setFrameBuffer(fb);
+      file.readPixels(dw.min.y, dw.max.y);
+    }
     for (auto it = header.begin(); it != header.end(); ++it)
       if (const auto* s = dynamic_cast<const Imf::StringAttribute*>(&it.attribute())) out.attributes[it.name()] = s->value();
     return out;

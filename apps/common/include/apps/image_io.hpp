@@ -53,8 +53,8 @@ struct ExrChannel {
 /// the path when the file cannot be written (no file is left behind). `extra`: further FLOAT channels.
 void write_exr(const std::filesystem::path& path, const render::ImageF* Y, const render::ImageRgbF* rgb,
                const ImageAttributes& attributes = {}, const std::vector<ExrChannel>& extra = {});
-/// Reads channels Y and R,G,B when present, every other FLOAT channel into `extra`, and all string
-/// attributes. Throws
+/// Reads channels Y and R,G,B when present, every other FLOAT channel into `extra` (a file with none of
+/// them gives an ExrImage without pixels, its size and attributes only), and all string attributes. Throws
 /// std::runtime_error naming the path on failure.
 ExrImage read_exr(const std::filesystem::path& path);
 
