@@ -51,7 +51,8 @@ struct Options {
   double fov_deg = 50.0;
   int width = 1280, height = 720;
   std::string exr, png;
-  std::string shadow = "map";
+  std::string shadow = "rays";
+  int shadow_rays = 64;
   int shadow_map_size = 2048;
   std::string penumbra = "physical";
   std::string tone = "reinhard";
@@ -75,7 +76,8 @@ render::gl::SunShadow parse_shadow(const std::string& s) {
   if (s == "map") return render::gl::SunShadow::ShadowMap;
   if (s == "vertex") return render::gl::SunShadow::PerVertex;
   if (s == "off") return render::gl::SunShadow::Off;
-  throw dl::InvalidArgument("--shadow = '" + s + "' is not one of map, vertex, off");
+  if (s == "rays") return render::gl::SunShadow::Screen;
+  throw dl::InvalidArgument("--shadow = '" + s + "' is not one of rays, map, vertex, off");
 }
 
 // Unit view directions of the pixel centres, row 0 at the top: the renderer's camera (look-at with its up
@@ -138,6 +140,36 @@ render::gl::Camera resolve_camera(const Options& o, std::span<const float> posit
     throw dl::InvalidArgument("--camera-target must differ from --camera-position");
   camera.vertical_fov_rad = dl::deg_to_rad(o.fov_deg);
   return camera;
+}
+
+// --shadow rays: the sun's visibility of the surface each pixel's centre ray meets first (the renderer's
+// pixels, pixel_directions), `rays` rays over the sun's disc (dl::sun_visibility: uniform in solid angle,
+// τ(θ) of the panes on the way), on the scene the PRT renders (refined). Exact penumbrae and no shadow-map
+// bias or leaks, to the disc sampling's noise (1/√rays per penumbra pixel); one image per camera, so a
+// still's (view and animate move the camera or the sun every frame: they use the shadow map). Pixels that
+// see no surface get 1 (unused).
+render::ImageF screen_sun_visibility(const dl::RayScene& scene, const dl::Sky& sky, const render::gl::Camera& camera,
+                                     int width, int height, int rays, int threads) {
+  render::ImageF out(width, height, 1.0f);
+  if (!sky.has_sun()) return out;
+  const auto dirs = pixel_directions(camera, width, height);
+  const auto hits = dl::trace_view_rays(scene, std::vector<dl::Vec3>(dirs.size(), camera.position), dirs, threads);
+  std::vector<dl::SamplePoint> pts;
+  std::vector<std::size_t> pixel;
+  for (std::size_t k = 0; k < hits.size(); ++k)
+    if (hits[k].triangle >= 0 && glm::dot(hits[k].normal, sky.sun_direction()) > 0.0) {
+      pts.push_back({hits[k].position, hits[k].normal});
+      pixel.push_back(k);
+    }
+  dl::SunSettings ss;
+  ss.disc_samples = rays;
+  ss.threads = threads;
+  std::vector<double> v(pts.size());
+  dl::sun_visibility(scene, pts, sky.sun_direction(), sky.sun_angular_radius_rad(), ss, v);
+  const auto w = static_cast<std::size_t>(width);
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    out.at(static_cast<int>(pixel[i] % w), static_cast<int>(pixel[i] / w)) = static_cast<float>(std::clamp(v[i], 0.0, 1.0));
+  return out;
 }
 
 struct ReferenceImage {
@@ -367,6 +399,7 @@ int run(Options& o) {
   dl::require_in_range("--height", o.height, 16, 16384, "px");
   dl::require_in_range("--fov", o.fov_deg, 1.0, 170.0, "deg");
   dl::require_in_range("--shadow-map-size", o.shadow_map_size, 64, 8192, "texels");
+  dl::require_in_range("--shadow-rays", o.shadow_rays, 1, 4096);
   const render::gl::SunShadow shadow = parse_shadow(o.shadow);
   render::parse_tone_operator(o.tone);  // validated before any work (the PNG needs it at the end)
   if (o.ev100) dl::require_in_range("--ev", *o.ev100, -20.0, 40.0, "EV");
@@ -396,8 +429,12 @@ int run(Options& o) {
   scene.update_sun(sky, shadow == render::gl::SunShadow::PerVertex, scene.has_bounce());
   if (!o.quiet) std::cerr << "daylight render: " << scene.summary << " (" << scene.precompute_wall_s << " s)\n";
 
+  const render::gl::Camera camera = resolve_camera(o, scene.positions);
   render::gl::Renderer renderer(context, o.width, o.height);
   renderer.set_scene(scene.buffers());
+  if (shadow == render::gl::SunShadow::Screen)
+    renderer.set_screen_sun_visibility(screen_sun_visibility(scene.ray_scene(), sky, camera, o.width, o.height,
+                                                             o.shadow_rays, o.scene.threads));
   render::gl::LightingUpdater updater(scene.bands);
   renderer.set_lighting(updater.update(sky));
   render::gl::RenderSettings settings;
@@ -408,7 +445,6 @@ int run(Options& o) {
   settings.draw_sky = !o.no_sky;
   settings.pane_reflection = !o.no_pane_reflection;
   renderer.set_settings(settings);
-  const render::gl::Camera camera = resolve_camera(o, scene.positions);
   renderer.render(camera);
   const render::ImageRgbF rgb = renderer.read_rgb();
   const render::ImageF luminance = renderer.read_luminance();
@@ -420,6 +456,7 @@ int run(Options& o) {
   attributes["daylight.sun_shadow"] = o.shadow;
   attributes["daylight.sun_penumbra"] = o.penumbra;
   attributes["daylight.pane_triangles"] = std::to_string(renderer.pane_triangle_count());
+  attributes["daylight.shadow_bias_clamped"] = renderer.clamps_shadow_bias() ? "yes" : "no (GL without polygon_offset_clamp)";
   attributes["daylight.back_sides"] = o.scene.back_sides;
   attributes["daylight.camera"] = "position " + std::to_string(camera.position.x) + "," +
                                   std::to_string(camera.position.y) + "," + std::to_string(camera.position.z) +
@@ -464,7 +501,11 @@ apps::CommandRun setup_render(CLI::App& app) {
   app.add_option("--height", o->height, "Image height [px], [16, 16384]")->capture_default_str();
   app.add_option("--exr", o->exr, "Write luminance (Y, cd/m²) and linear RGB to this OpenEXR file");
   app.add_option("--png", o->png, "Write the tone-mapped (or false-colour) image to this PNG file");
-  app.add_option("--shadow", o->shadow, "Sun shadows: map (shadow map), vertex (per-vertex rays), off")
+  app.add_option("--shadow", o->shadow,
+                 "Sun shadows: rays (per pixel, --shadow-rays over the sun's disc), map (shadow map), vertex "
+                 "(per-vertex rays), off")
+      ->capture_default_str();
+  app.add_option("--shadow-rays", o->shadow_rays, "Rays per pixel over the sun's disc for --shadow rays, [1, 4096]")
       ->capture_default_str();
   app.add_option("--shadow-map-size", o->shadow_map_size, "Shadow map texels per side, [64, 8192]")
       ->capture_default_str();

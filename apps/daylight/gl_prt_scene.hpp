@@ -238,6 +238,8 @@ class PrtScene {
   }
 
   bool has_bounce() const { return m_bounce != nullptr; }
+  /// The scene as rendered (refined, split by reflectance), after prepare().
+  const dl::RayScene& ray_scene() const { return *m_scene; }
 
   // Refinement without T-junctions, in two steps per input triangle.
   // 1. T-junctions of the input: a vertex of another triangle that lies inside one of this triangle's

@@ -187,6 +187,41 @@ TEST(RenderCli, ReferenceImageReadsTheAnalyticOpenGroundAndComparesThePrtRender)
   EXPECT_NE(size.err.find("32 x 32"), std::string::npos) << size.err;
 }
 
+// The default PRT render of the side-lit room's interior under cie:12 with the sun (the view, small)
+// against the per-pixel reference: the sun's per-pixel rays (--shadow rays, the default) leave no wall-
+// junction pixel above 1.5 × the reference — the shadow map's offset lit a strip of floor at the foot of the
+// wall the sun grazes, and the corner vertices' leaks lit the ceiling; references/render_accuracy.md has the
+// full-size table. Reference: 512 paths per pixel (~10 % SE per pixel, so 1.5 × is ≥ 5 σ away).
+TEST(RenderCli, DefaultRenderOfTheRoomHasNoBrightWallJunctions) {
+  const fs::path dir = temp_dir() / "room_reference";
+  fs::create_directories(dir);
+  const std::string view = "render " + std::string(DAYLIGHT_REFERENCES_DIR) + "/scenes/sidelit_room.obj --up z "
+                           "--camera-position 2,5.8,1.6 --camera-target 2,0,1.2 --fov 70 --width 64 --height 36 "
+                           "--lat 51.48 --lon 0 --time 2026-03-20T12:00:00Z --sky cie:12 --quiet ";
+  const fs::path ref = dir / "ref.exr";
+  const Result rr = run(view + "--reference --paths 512 --reference-bounces 8 --exr " + ref.string());
+  ASSERT_EQ(rr.status, 0) << rr.err;
+  const Result r = run(view + "--exr " + (dir / "prt.exr").string() + " --compare " + ref.string());
+  SKIP_WITHOUT_GL(r);
+  ASSERT_EQ(r.status, 0) << r.err;
+  // | surface | pixels | bias | mean abs. | RMS | RMS less ref. noise | ref. SE | max L/L_ref | > 1.5 x ref |
+  auto row = [&](const std::string& name) {
+    const auto at = r.out.find("| " + name + " | ");
+    EXPECT_NE(at, std::string::npos) << r.out;
+    std::vector<std::string> cells;
+    std::string line = r.out.substr(at, r.out.find('\n', at) - at), cell;
+    std::istringstream in(line);
+    while (std::getline(in, cell, '|')) cells.push_back(cell);
+    return cells;  // cells[0] empty, [1] name, [2] pixels, [3] bias, …, [8] max ratio, [9] above 1.5
+  };
+  const auto all = row("all"), junctions = row("junctions");
+  ASSERT_GE(junctions.size(), 10u) << r.out;
+  EXPECT_GT(std::stoi(junctions[2]), 50) << r.out;
+  EXPECT_EQ(std::stoi(junctions[9]), 0) << r.out;
+  EXPECT_LT(std::abs(std::stod(all[3])), 5.0) << r.out;  // bias, %
+  EXPECT_LT(std::stod(all[4]), 15.0) << r.out;            // mean abs., % (with the reference's ~10 % noise)
+}
+
 TEST(RenderCli, BadInputExitsTwoNamingTheOption) {
   Result r = run("render " + kScene + " --sun-altitude 40 --sun-azimuth 200 --width 5 --exr /tmp/x.exr");
   EXPECT_EQ(r.status, 2);

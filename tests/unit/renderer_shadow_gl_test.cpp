@@ -165,6 +165,37 @@ TEST(RendererShadow, SunAtTheHorizonGivesFiniteVisibilityInRange) {
   EXPECT_GT(covered, 1000);
 }
 
+// SunShadow::Screen (`daylight render --shadow rays`): the caller's per-pixel visibility, row 0 at the top as
+// read_luminance's, scales each pixel's sun term. Open ground seen from above, well beside the cube's
+// shadow: the top half of the image gets V = 0.25, the bottom half V = 1 (float rounding: 1e-4 of the step).
+TEST(RendererShadow, ScreenVisibilityScalesEachPixelsSunRowZeroAtTheTop) {
+  GLTEST_REQUIRE_CONTEXT(ctx);
+  const shadowscene::Params p;
+  const shadowscene::Mesh mesh = shadowscene::make_mesh(p);
+  constexpr int w = 16, h = 32;
+  Renderer renderer(ctx, w, h);
+  renderer.set_scene(mesh.buffers());
+  renderer.set_lighting(shadowscene::make_lighting(p));
+  RenderSettings s;
+  s.sun_shadow = render::gl::SunShadow::Screen;
+  renderer.set_settings(s);
+  const render::gl::Camera cam = shadowscene::camera_above(1.5, -1.5, kCameraHeight_m, kSpan_m);
+  EXPECT_THROW(renderer.render(cam), dl::InvalidArgument);  // no visibility given yet
+  render::ImageF vis(w, h, 1.0f);
+  for (int y = 0; y < h / 2; ++y)
+    for (int x = 0; x < w; ++x) vis.at(x, y) = 0.25f;
+  renderer.set_screen_sun_visibility(vis);
+  renderer.render(cam);
+  const render::ImageF lum = renderer.read_luminance();
+  const double sky_only = shadowscene::luminance_cd_m2(p, p.ground_reflectance, {0, 0, 1}, 0.0);
+  const double sky_sun = shadowscene::luminance_cd_m2(p, p.ground_reflectance, {0, 0, 1}, 1.0);
+  const double step = sky_sun - sky_only;
+  EXPECT_NEAR(static_cast<double>(lum.at(w / 2, 2)), sky_only + 0.25 * step, 1e-4 * step);
+  EXPECT_NEAR(static_cast<double>(lum.at(w / 2, h - 3)), sky_sun, 1e-4 * step);
+  EXPECT_THROW(renderer.set_screen_sun_visibility(render::ImageF(w + 1, h, 1.0f)), dl::InvalidArgument);
+  EXPECT_THROW(renderer.set_screen_sun_visibility(render::ImageF(w, h, 1.5f)), dl::InvalidArgument);
+}
+
 TEST(RendererShadow, PenumbraSettingsOutOfRangeThrow) {
   GLTEST_REQUIRE_CONTEXT(ctx);
   Renderer renderer(ctx, 8, 8);

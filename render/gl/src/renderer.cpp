@@ -154,6 +154,7 @@ std::string scene_fragment_source() {
 layout(binding = 0) uniform sampler2DShadow u_shadow_map;
 layout(binding = 1) uniform sampler2D u_sun_tau;
 layout(binding = 2) uniform sampler2D u_shadow_depth;  // the same texture through a sampler without comparison
+layout(binding = 3) uniform sampler2D u_screen_sun;    // SunShadow::Screen: per pixel, row 0 at the bottom
 in vec3 v_world;
 in vec3 v_normal;
 in vec3 v_albedo;
@@ -249,6 +250,7 @@ void main() {
       float vis = 1.0;
       if (u_flags.z == 1) vis = shadow_map_visibility(n, dwx, dwy);
       else if (u_flags.z == 2) vis = clamp(vertex_vis, 0.0, 1.0);
+      else if (u_flags.z == 3) vis = texelFetch(u_screen_sun, ivec2(gl_FragCoord.xy), 0).r;
       e_over_pi += kInvPi * e_vn * cos_i * vis;
     }
     if ((u_flags.w & 2) != 0) e_over_pi += kInvPi * e_vn * bounce;
@@ -552,6 +554,7 @@ Renderer::Renderer(Context& context, int width, int height) : m_context(context)
   m_scene_program = compile_program(gl, scene_vertex_source(), scene_fragment_source());
   m_shadow_program = compile_program(gl, position_vertex_source("u_light_view_proj"), kShadowFragment);
   m_sky_program = compile_program(gl, sky_vertex_source(), sky_fragment_source());
+  m_offset_clamp = gl.has_polygon_offset_clamp();
   gl.CreateVertexArrays(1, &m_vao);
   gl.CreateBuffers(1, &m_dummy_buffer);
   const float zeros[4] = {0.0f, 0.0f, 0.0f, 0.0f};
@@ -591,9 +594,33 @@ Renderer::~Renderer() {
   const unsigned fbos[4] = {m_hdr_fbo, m_ldr_fbo, m_shadow_fbo, m_sun_tau_fbo};
   for (unsigned f : fbos)
     if (f) gl.DeleteFramebuffers(1, &f);
-  const unsigned textures[5] = {m_hdr_color, m_hdr_depth, m_ldr_color, m_shadow_depth, m_sun_tau};
+  const unsigned textures[6] = {m_hdr_color, m_hdr_depth, m_ldr_color, m_shadow_depth, m_sun_tau, m_screen_sun};
   for (unsigned t : textures)
     if (t) gl.DeleteTextures(1, &t);
+}
+
+void Renderer::set_screen_sun_visibility(const render::ImageF& visibility) {
+  if (visibility.width() != m_width || visibility.height() != m_height)
+    throw dl::InvalidArgument("screen sun visibility is " + std::to_string(visibility.width()) + " x " +
+                              std::to_string(visibility.height()) + " px, the renderer " + std::to_string(m_width) +
+                              " x " + std::to_string(m_height));
+  std::vector<float> rows(static_cast<std::size_t>(m_width) * static_cast<std::size_t>(m_height));
+  for (int y = 0; y < m_height; ++y)  // GL's row 0 is the bottom one
+    for (int x = 0; x < m_width; ++x) {
+      const float v = visibility.at(x, m_height - 1 - y);
+      if (!(v >= 0.0f && v <= 1.0f))
+        throw dl::InvalidArgument("screen sun visibility " + std::to_string(v) + " at pixel " + std::to_string(x) + "," +
+                                  std::to_string(m_height - 1 - y) + " is outside [0, 1]");
+      rows[static_cast<std::size_t>(y) * static_cast<std::size_t>(m_width) + static_cast<std::size_t>(x)] = v;
+    }
+  const Functions& gl = m_gl;
+  if (m_screen_sun == 0) {
+    gl.CreateTextures(GL_TEXTURE_2D, 1, &m_screen_sun);
+    gl.TextureStorage2D(m_screen_sun, 1, GL_R32F, m_width, m_height);
+    gl.TextureParameteri(m_screen_sun, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    gl.TextureParameteri(m_screen_sun, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  }
+  gl.TextureSubImage2D(m_screen_sun, 0, 0, 0, m_width, m_height, GL_RED, GL_FLOAT, rows.data());
 }
 
 void Renderer::create_targets() {
@@ -632,6 +659,10 @@ void Renderer::resize(int width, int height) {
   if (width == m_width && height == m_height) return;
   m_width = width;
   m_height = height;
+  if (m_screen_sun) {  // per pixel of the old size: SunShadow::Screen needs a new one
+    m_gl.DeleteTextures(1, &m_screen_sun);
+    m_screen_sun = 0;
+  }
   create_targets();
 }
 
@@ -802,8 +833,9 @@ void Renderer::set_settings(const RenderSettings& settings) {
   dl::require_in_range("shadow map size", settings.shadow_map_size, 64, 8192, "texels");
   dl::require_in_range("PCF radius", settings.pcf_radius, 0, 4, "texels");
   dl::require_in_range("maximum penumbra radius", settings.penumbra_max_radius_texels, 1, 64, "texels");
+  dl::require_in_range("shadow bias clamp", static_cast<double>(settings.max_bias_texels), 0.1, 1000.0, "texels");
   if (settings.shadow_map_size != m_settings.shadow_map_size || settings.slope_bias != m_settings.slope_bias ||
-      settings.constant_bias != m_settings.constant_bias)
+      settings.constant_bias != m_settings.constant_bias || settings.max_bias_texels != m_settings.max_bias_texels)
     m_shadow_dirty = true;
   m_settings = settings;
 }
@@ -853,7 +885,12 @@ void Renderer::render_shadow_map() {
   gl.DepthMask(GL_TRUE);
   gl.Disable(GL_CULL_FACE);
   gl.Enable(GL_POLYGON_OFFSET_FILL);
-  gl.PolygonOffset(m_settings.slope_bias, m_settings.constant_bias);
+  if (m_offset_clamp)  // clamp in window depth: depth 0…1 spans m_shadow_depth_range_m
+    gl.PolygonOffsetClamp(m_settings.slope_bias, m_settings.constant_bias,
+                          static_cast<float>(static_cast<double>(m_settings.max_bias_texels) * m_shadow_texel_m /
+                                             m_shadow_depth_range_m));
+  else
+    gl.PolygonOffset(m_settings.slope_bias, m_settings.constant_bias);
   gl.UseProgram(m_shadow_program);
   gl.BindVertexArray(m_vao);
   const std::size_t opaque_count = m_index_count - m_pane_index_count;
@@ -959,6 +996,10 @@ FrameTimes Renderer::render(const Camera& camera) {
   int shadow_mode = 0;
   if (m_settings.sun_shadow == SunShadow::ShadowMap) shadow_mode = 1;
   if (m_settings.sun_shadow == SunShadow::PerVertex && m_has_visibility) shadow_mode = 2;
+  if (m_settings.sun_shadow == SunShadow::Screen) {
+    if (m_screen_sun == 0) throw dl::InvalidArgument("SunShadow::Screen without set_screen_sun_visibility");
+    shadow_mode = 3;
+  }
   int bits = 0;
   if (m_has_ground) bits |= kFlagGround;
   if (m_has_bounce && m_settings.sun_bounce) bits |= kFlagBounce;
@@ -1018,6 +1059,7 @@ FrameTimes Renderer::render(const Camera& camera) {
   gl.BindTextureUnit(2, m_shadow_depth);
   gl.BindSampler(2, m_shadow_raw_sampler);
   if (bits & kFlagSunTau) gl.BindTextureUnit(1, m_sun_tau);
+  if (m_screen_sun) gl.BindTextureUnit(3, m_screen_sun);
   gl.BindVertexArray(m_vao);
   const std::size_t opaque_count = m_index_count - m_pane_index_count;
   if (opaque_count > 0) gl.DrawElements(GL_TRIANGLES, static_cast<GLsizei>(opaque_count), GL_UNSIGNED_INT, nullptr);

@@ -18,6 +18,7 @@ using ProcLoader = void* (*)(const char* name);
 // X(member, PFN type) for every entry point.
 #define RENDER_GL_FUNCTIONS(X)                                                                     \
   X(GetString, PFNGLGETSTRINGPROC)                                                                 \
+  X(GetStringi, PFNGLGETSTRINGIPROC)                                                               \
   X(GetIntegerv, PFNGLGETINTEGERVPROC)                                                             \
   X(GetError, PFNGLGETERRORPROC)                                                                   \
   X(Enable, PFNGLENABLEPROC)                                                                       \
@@ -100,6 +101,11 @@ struct Functions {
 #define RENDER_GL_DECLARE(name, type) type name = nullptr;
   RENDER_GL_FUNCTIONS(RENDER_GL_DECLARE)
 #undef RENDER_GL_DECLARE
+  /// Optional (GL 4.6, ARB/EXT_polygon_offset_clamp): the address the loader gives for glPolygonOffsetClamp
+  /// or …EXT, null when it gives none. Loaders may return addresses for unsupported names: use it only
+  /// after has_polygon_offset_clamp() (which needs the context current).
+  PFNGLPOLYGONOFFSETCLAMPPROC PolygonOffsetClamp = nullptr;
+  bool has_polygon_offset_clamp() const;
 
   /// Loads every entry point through `loader`; returns an empty string on success, else the names of the
   /// entry points the loader did not provide (the table is then unusable).

@@ -139,6 +139,8 @@ enum class SunShadow {
   Off,        ///< V = 1 (no occlusion of the sun)
   ShadowMap,  ///< depth map fitted to the scene bounds, filtered (SunPenumbra), slope-scaled bias
   PerVertex,  ///< SceneBuffers::sun_visibility interpolated across triangles
+  Screen,     ///< one value per pixel of the surface the pixel sees (set_screen_sun_visibility): a still's
+              ///< visibility ray-traced by the caller (exact penumbrae, no bias; `daylight render --shadow rays`)
 };
 
 /// How SunShadow::ShadowMap filters the shadow edge.
@@ -206,6 +208,13 @@ struct RenderSettings {
   int penumbra_max_radius_texels = 16;
   float slope_bias = 2.0f;        ///< glPolygonOffset factor in the shadow pass
   float constant_bias = 2.0f;     ///< glPolygonOffset units in the shadow pass
+  /// The offset clamped to this many texels of depth, [0.1, 1000] (glPolygonOffsetClamp, GL 4.6 or
+  /// ARB/EXT_polygon_offset_clamp; unclamped where the GL has neither). An occluder seen nearly edge-on by
+  /// the sun (a wall the sun grazes) has a huge depth slope, and the unclamped slope-scaled offset pushed it
+  /// behind the floor at its foot: a lit strip along the junction (the side-lit room under a south sun,
+  /// references/render_accuracy.md). Receivers within ~atan(1/8) ≈ 7° of the sun's direction get less than
+  /// their slope needs (acne possible; their sun is ≤ 12 % of E_vn).
+  float max_bias_texels = 8.0f;
   float normal_offset_texels = 1.5f;  ///< receiver offset along n, in shadow-map texels
   /// Panes add R(θ) × the analytic sky (and the sun's disc) in the mirror direction. The scene is not in
   /// the reflection: a pane seen from inside a room reflects the sky, not the room (a few % too bright
@@ -263,6 +272,11 @@ class Renderer {
   void update_sun_visibility(std::span<const float> visibility, std::span<const float> back = {});
   void update_sun_bounce(std::span<const float> bounce, std::span<const float> back = {});
   std::size_t pane_triangle_count() const { return m_pane_index_count / 3; }
+  /// SunShadow::Screen: the sun visibility of the surface each pixel sees, row 0 at the top (as read_*),
+  /// width × height of this renderer, values in [0, 1]. InvalidArgument otherwise.
+  void set_screen_sun_visibility(const render::ImageF& visibility);
+  /// Whether the shadow pass clamps its offset (RenderSettings::max_bias_texels; false: the GL lacks it).
+  bool clamps_shadow_bias() const { return m_offset_clamp; }
 
   /// Per-frame lighting; sky_coefficients must hold at least bands² values (extra bands are ignored,
   /// missing ones throw). Uploads bands² floats and one uniform block.
@@ -306,6 +320,8 @@ class Renderer {
   RenderSettings m_settings;
   Lighting m_lighting;
   bool m_shadow_dirty = true;
+  bool m_offset_clamp = false;
+  unsigned m_screen_sun = 0;    // SunShadow::Screen: R32F, width × height (0: not set)  // glPolygonOffsetClamp available (RenderSettings::max_bias_texels)
   Vec3 m_shadow_sun{0.0};
   std::array<float, 16> m_light_view_proj{};
   double m_shadow_texel_m = 0.0;
