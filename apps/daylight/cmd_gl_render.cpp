@@ -143,13 +143,16 @@ render::gl::Camera resolve_camera(const Options& o, std::span<const float> posit
 }
 
 // --shadow rays: the sun's visibility of the surface each pixel's centre ray meets first (the renderer's
-// pixels, pixel_directions), `rays` rays over the sun's disc (dl::sun_visibility: uniform in solid angle,
+// pixels, pixel_directions), `rays` rays over the sun's disc (dl::sun_visibility: the fixed disc pattern,
 // τ(θ) of the panes on the way), on the scene the PRT renders (refined). Exact penumbrae and no shadow-map
-// bias or leaks, to the disc sampling's noise (1/√rays per penumbra pixel); one image per camera, so a
-// still's (view and animate move the camera or the sun every frame: they use the shadow map). Pixels that
-// see no surface get 1 (unused).
+// bias or leaks, to the disc sampling (1/rays steps). Adaptive: first kProbeRays of the pattern per pixel;
+// only pixels where they do not all agree (0 < V < 1: a penumbra, or panes) are traced with all `rays`
+// (an occluder that blocks part of the disc but none of the probe directions, narrower than their ~r/2
+// spacing, is missed: V = 1 there). One image per camera, so a still's (view and animate move the camera
+// or the sun every frame: they use the shadow map). Pixels that see no surface get 1 (unused).
 render::ImageF screen_sun_visibility(const dl::RayScene& scene, const dl::Sky& sky, const render::gl::Camera& camera,
                                      int width, int height, int rays, int threads) {
+  constexpr int kProbeRays = 8;
   render::ImageF out(width, height, 1.0f);
   if (!sky.has_sun()) return out;
   const auto dirs = pixel_directions(camera, width, height);
@@ -162,10 +165,23 @@ render::ImageF screen_sun_visibility(const dl::RayScene& scene, const dl::Sky& s
       pixel.push_back(k);
     }
   dl::SunSettings ss;
-  ss.disc_samples = rays;
   ss.threads = threads;
+  ss.disc_samples = std::min(rays, kProbeRays);
   std::vector<double> v(pts.size());
   dl::sun_visibility(scene, pts, sky.sun_direction(), sky.sun_angular_radius_rad(), ss, v);
+  if (rays > kProbeRays) {
+    std::vector<dl::SamplePoint> again;
+    std::vector<std::size_t> slot;
+    for (std::size_t i = 0; i < pts.size(); ++i)
+      if (v[i] > 0.0 && v[i] < 1.0) {
+        again.push_back(pts[i]);
+        slot.push_back(i);
+      }
+    std::vector<double> w(again.size());
+    ss.disc_samples = rays;
+    dl::sun_visibility(scene, again, sky.sun_direction(), sky.sun_angular_radius_rad(), ss, w);
+    for (std::size_t j = 0; j < again.size(); ++j) v[slot[j]] = w[j];
+  }
   const auto w = static_cast<std::size_t>(width);
   for (std::size_t i = 0; i < pts.size(); ++i)
     out.at(static_cast<int>(pixel[i] % w), static_cast<int>(pixel[i] / w)) = static_cast<float>(std::clamp(v[i], 0.0, 1.0));
