@@ -18,6 +18,7 @@
 #include <gtest/gtest.h>
 
 #include "../../apps/daylight/gl_prt_scene.hpp"
+#include "../support/transfer_test_scenes.hpp"
 
 namespace {
 
@@ -74,17 +75,7 @@ TEST(ConformingRefine, ClosedMeshStaysWatertightWithShortEdges) {
 // every edge has exactly two triangles again and the area is kept.
 dl::SceneGeometry box_with_t_junctions() {
   dl::SceneGeometry g;
-  auto quad = [&](Vec3 a, Vec3 b, Vec3 c, Vec3 d) {
-    const Vec3 n = glm::normalize(glm::cross(b - a, c - a));
-    const auto base = static_cast<std::uint32_t>(g.positions.size());
-    for (const Vec3& p : {a, b, c, d}) {
-      g.positions.push_back(p);
-      g.normals.push_back(n);
-    }
-    g.triangles.push_back({base, base + 1, base + 2});
-    g.triangles.push_back({base, base + 2, base + 3});
-    g.triangle_reflectance.insert(g.triangle_reflectance.end(), 2, 0.5);
-  };
+  auto quad = [&](Vec3 a, Vec3 b, Vec3 c, Vec3 d) { transfer_test::add_quad(g, a, b, c, d, 0.5); };
   const double X = 4, Y = 6, Z = 3;
   quad({0, 0, 0}, {0, Y, 0}, {X, Y, 0}, {X, 0, 0});  // floor
   quad({0, 0, Z}, {X, 0, Z}, {X, Y, Z}, {0, Y, Z});  // ceiling
