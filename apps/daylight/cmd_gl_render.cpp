@@ -145,11 +145,13 @@ render::gl::Camera resolve_camera(const Options& o, std::span<const float> posit
 // --shadow rays: the sun's visibility of the surface each pixel's centre ray meets first (the renderer's
 // pixels, pixel_directions), `rays` rays over the sun's disc (dl::sun_visibility: the fixed disc pattern,
 // τ(θ) of the panes on the way), on the scene the PRT renders (refined). Exact penumbrae and no shadow-map
-// bias or leaks, to the disc sampling (1/rays steps). Adaptive: first kProbeRays of the pattern per pixel;
-// only pixels where they do not all agree (0 < V < 1: a penumbra, or panes) are traced with all `rays`
-// (an occluder that blocks part of the disc but none of the probe directions, narrower than their ~r/2
-// spacing, is missed: V = 1 there). One image per camera, so a still's (view and animate move the camera
-// or the sun every frame: they use the shadow map). Pixels that see no surface get 1 (unused).
+// bias or leaks, to the disc sampling (1/rays steps). Adaptive: first the kProbeRays-ray disc pattern per
+// pixel; only pixels where those do not all agree (0 < V < 1: a penumbra, or panes) are traced with all
+// `rays` (an occluder that blocks part of the disc but none of the probe directions, narrower than their
+// ~r/2 spacing, is missed: V = 1 there). A surface whose face turns away from the sun gets V = 0 (its
+// smoothed shading normal may still face the sun near a terminator). One image per camera, so a still's
+// (view and animate move the camera or the sun every frame: they use the shadow map). Pixels that see no
+// surface get 1 (unused).
 render::ImageF screen_sun_visibility(const dl::RayScene& scene, const dl::Sky& sky, const render::gl::Camera& camera,
                                      int width, int height, int rays, int threads) {
   constexpr int kProbeRays = 8;
@@ -159,11 +161,16 @@ render::ImageF screen_sun_visibility(const dl::RayScene& scene, const dl::Sky& s
   const auto hits = dl::trace_view_rays(scene, std::vector<dl::Vec3>(dirs.size(), camera.position), dirs, threads);
   std::vector<dl::SamplePoint> pts;
   std::vector<std::size_t> pixel;
-  for (std::size_t k = 0; k < hits.size(); ++k)
-    if (hits[k].triangle >= 0 && glm::dot(hits[k].normal, sky.sun_direction()) > 0.0) {
+  const auto w = static_cast<std::size_t>(width);
+  for (std::size_t k = 0; k < hits.size(); ++k) {
+    if (hits[k].triangle < 0) continue;
+    if (glm::dot(hits[k].normal, sky.sun_direction()) > 0.0) {
       pts.push_back({hits[k].position, hits[k].normal});
       pixel.push_back(k);
+    } else {
+      out.at(static_cast<int>(k % w), static_cast<int>(k / w)) = 0.0f;
     }
+  }
   dl::SunSettings ss;
   ss.threads = threads;
   ss.disc_samples = std::min(rays, kProbeRays);
@@ -177,12 +184,11 @@ render::ImageF screen_sun_visibility(const dl::RayScene& scene, const dl::Sky& s
         again.push_back(pts[i]);
         slot.push_back(i);
       }
-    std::vector<double> w(again.size());
+    std::vector<double> full(again.size());
     ss.disc_samples = rays;
-    dl::sun_visibility(scene, again, sky.sun_direction(), sky.sun_angular_radius_rad(), ss, w);
-    for (std::size_t j = 0; j < again.size(); ++j) v[slot[j]] = w[j];
+    dl::sun_visibility(scene, again, sky.sun_direction(), sky.sun_angular_radius_rad(), ss, full);
+    for (std::size_t j = 0; j < again.size(); ++j) v[slot[j]] = full[j];
   }
-  const auto w = static_cast<std::size_t>(width);
   for (std::size_t i = 0; i < pts.size(); ++i)
     out.at(static_cast<int>(pixel[i] % w), static_cast<int>(pixel[i] / w)) = static_cast<float>(std::clamp(v[i], 0.0, 1.0));
   return out;
@@ -268,8 +274,9 @@ ReferenceImage reference_image(const dl::SceneGeometry& geometry, const dl::Sky&
 // the corners where per-vertex light leaks show); pixels above 1.5 × the reference counted; optionally a
 // false-colour map of L/L_ref (0.5 … 1.5; excluded pixels grey).
 // The reference's own noise adds to the RMS: with σ = SE/L_ref per pixel (the EXR's Y_se channel),
-// E[e²] ≈ (L/L_true − 1)² + (L/L_ref)² σ² to first order in σ, so "RMS less ref. noise" is
-// √max(0, mean e² − mean (L/L_ref)² σ²), meaningful while σ ≪ 1 (printed beside it).
+// E[e²] ≈ (L/L_true − 1)² + (L/L_true)² σ² to second order in σ, neglecting the cross term
+// 2 (L/L_true − 1)(L/L_true) σ² (small while |e| ≪ 1) and taking L/L_ref for L/L_true; so "RMS less ref.
+// noise" is √max(0, mean e² − mean (L/L_ref)² σ²), meaningful while σ ≪ 1 (printed beside it).
 void compare_to_reference(const render::ImageF& L, const std::string& ref_path, const apps::Mesh& mesh,
                           const render::gl::Camera& camera, const std::string& png, int threads) {
   const apps::ExrImage ref = apps::read_exr(ref_path);
@@ -280,6 +287,14 @@ void compare_to_reference(const render::ImageF& L, const std::string& ref_path, 
                               std::to_string(L.height()) + " (give the same --width/--height and camera)");
   const auto se_channel = ref.extra.find("Y_se");
   const render::ImageF* se = se_channel == ref.extra.end() ? nullptr : &se_channel->second;
+  if (se)
+    for (int y = 0; y < se->height(); ++y)
+      for (int x = 0; x < se->width(); ++x) {
+        const double v = static_cast<double>(se->at(x, y));
+        if (!(v >= 0.0 && std::isfinite(v)))
+          throw dl::InvalidArgument("--compare " + ref_path + ": Y_se at pixel " + std::to_string(x) + "," +
+                                    std::to_string(y) + " = " + dl::format_value(v) + " (valid: finite, >= 0 cd/m2)");
+      }
   const dl::SceneGeometry g = mesh.geometry();
   const dl::RayScene scene(g);
   const int w = L.width(), h = L.height();

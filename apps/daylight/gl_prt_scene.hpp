@@ -24,7 +24,9 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -241,26 +243,43 @@ class PrtScene {
   /// The scene as rendered (refined, split by reflectance), after prepare().
   const dl::RayScene& ray_scene() const { return *m_scene; }
 
-  // Refinement without T-junctions, in two steps per input triangle.
-  // 1. T-junctions of the input: a vertex of another triangle that lies inside one of this triangle's
-  //    edges (two zero-thickness walls meeting at a corner, one of them cut by a window, share the corner
-  //    line with different vertices) splits the triangle there — recursively, toward the opposite corner —
-  //    so that both sides of every edge end up with the same end points. The rasteriser otherwise leaves
-  //    sub-pixel cracks along such lines through which the sunlit outside shows (single bright pixels along
-  //    the wall corners; references/render_accuracy.md). "Inside": within 1e-7 × the scene's extent of the
-  //    segment and not at its ends; the T-vertex keeps its exact position, its normal is interpolated along
-  //    the edge. Candidates come from a hash grid of the vertex positions (cells of extent/512).
-  // 2. Conforming bisection (dl::refine_geometry subdivides each triangle m × m with its own m, so neighbours
-  //    of different size meet with different vertex counts): an edge is bisected at its midpoint exactly
-  //    when it is longer than max_edge_m, a decision that depends on the edge alone, so both triangles
-  //    sharing an edge split it identically. Per triangle: no long edge → keep; otherwise bisect the longest
-  //    edge (toward the opposite corner) and repeat on both halves. Midpoint normals: normalised mean of the
-  //    endpoint normals.
+  // Refinement without T-junctions, in two steps.
+  // 1. split_t_junctions: a vertex of another triangle that lies inside one of a triangle's edges (two
+  //    zero-thickness walls meeting at a corner, one of them cut by a window, share the corner line with
+  //    different vertices) splits the triangle there — recursively, toward the opposite corner — so that
+  //    both sides of every edge end up with the same end points. The rasteriser otherwise leaves sub-pixel
+  //    cracks along such lines through which the sunlit outside shows (single bright pixels along the wall
+  //    corners; references/render_accuracy.md). "Inside": within 1e-7 × the scene's extent of the segment
+  //    and not at its ends. The T-vertex keeps its exact position; its normal is interpolated along the
+  //    edge from the edge's lexicographically smaller end, so that both triangles of the edge (which see it
+  //    in opposite directions) get the same normal and share the vertex. Candidates come from a hash grid of
+  //    the distinct vertex positions, cells of the median edge length (at least extent/65536).
+  // 2. bisect: conforming bisection (dl::refine_geometry subdivides each triangle m × m with its own m, so
+  //    neighbours of different size meet with different vertex counts): an edge is bisected at its midpoint
+  //    exactly when it is longer than max_edge_m, a decision that depends on the edge alone, so both
+  //    triangles sharing an edge split it identically. Per triangle: no long edge → keep; otherwise bisect
+  //    the longest edge (toward the opposite corner) and repeat on both halves. Midpoint normals:
+  //    normalised mean of the endpoint normals.
   // Panes are split like the rest (they carry no vertex state, but a pane left whole beside a split wall
-  // would leave a crack). max_edge_m = ∞: step 1 only. Returns nullopt once more than max_triangles would
-  // be written (the caller's budget).
-  static std::optional<dl::SceneGeometry> conforming_refine(const dl::SceneGeometry& g, double max_edge_m,
-                                                            std::size_t max_triangles) {
+  // would leave a crack). bisect returns nullopt once more than max_triangles would be written.
+  struct Corner {
+    dl::Vec3 p, n;
+  };
+  // Output triangles with their vertices keyed by (position, normal): equal corners share one vertex.
+  class MeshBuilder {
+   public:
+    explicit MeshBuilder(const dl::SceneGeometry& g) : m_in(g) { out.glazings = g.glazings; }
+    void add(const std::array<Corner, 3>& c, std::size_t source_triangle) {
+      out.triangles.push_back({vertex(c[0]), vertex(c[1]), vertex(c[2])});
+      out.triangle_reflectance.push_back(m_in.triangle_reflectance[source_triangle]);
+      if (!m_in.triangle_glazing.empty()) out.triangle_glazing.push_back(m_in.triangle_glazing[source_triangle]);
+      if (!m_in.triangle_one_sided.empty()) out.triangle_one_sided.push_back(m_in.triangle_one_sided[source_triangle]);
+      if (!m_in.triangle_diffuse_transmittance.empty())
+        out.triangle_diffuse_transmittance.push_back(m_in.triangle_diffuse_transmittance[source_triangle]);
+    }
+    dl::SceneGeometry out;
+
+   private:
     struct Key {
       double v[6];
       bool operator==(const Key& o) const { return std::equal(v, v + 6, o.v); }
@@ -272,35 +291,55 @@ class PrtScene {
         return h;
       }
     };
-    dl::SceneGeometry out;
-    out.glazings = g.glazings;
-    if (g.triangles.empty()) return out;
-    std::unordered_map<Key, std::uint32_t, KeyHash> index;
-    auto vertex = [&](const dl::Vec3& p, const dl::Vec3& n) {
-      const Key key{{p.x, p.y, p.z, n.x, n.y, n.z}};
-      auto [it, added] = index.emplace(key, static_cast<std::uint32_t>(out.positions.size()));
+    std::uint32_t vertex(const Corner& c) {
+      const Key key{{c.p.x, c.p.y, c.p.z, c.n.x, c.n.y, c.n.z}};
+      auto [it, added] = m_index.emplace(key, static_cast<std::uint32_t>(out.positions.size()));
       if (added) {
-        out.positions.push_back(p);
-        out.normals.push_back(n);
+        out.positions.push_back(c.p);
+        out.normals.push_back(c.n);
       }
       return it->second;
-    };
-    // The hash grid of distinct vertex positions (step 1).
+    }
+    const dl::SceneGeometry& m_in;
+    std::unordered_map<Key, std::uint32_t, KeyHash> m_index;
+  };
+  static std::array<Corner, 3> corners(const dl::SceneGeometry& g, std::size_t t) {
+    const auto& tri = g.triangles[t];
+    return {Corner{g.positions[tri[0]], g.normals[tri[0]]}, Corner{g.positions[tri[1]], g.normals[tri[1]]},
+            Corner{g.positions[tri[2]], g.normals[tri[2]]}};
+  }
+
+  static dl::SceneGeometry split_t_junctions(const dl::SceneGeometry& g) {
+    MeshBuilder mb(g);
+    if (g.triangles.empty()) return std::move(mb.out);
     dl::Vec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
     for (const auto& p : g.positions) {
       lo = glm::min(lo, p);
       hi = glm::max(hi, p);
     }
     const double extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z, 1e-9});
-    const double cell = extent / 512.0, tol = 1e-7 * extent;
+    std::vector<double> lengths;
+    lengths.reserve(3 * g.triangles.size());
+    for (const auto& t : g.triangles)
+      for (int e = 0; e < 3; ++e)
+        lengths.push_back(glm::length(g.positions[t[static_cast<std::size_t>((e + 1) % 3)]] - g.positions[t[static_cast<std::size_t>(e)]]));
+    std::nth_element(lengths.begin(), lengths.begin() + static_cast<std::ptrdiff_t>(lengths.size() / 2), lengths.end());
+    const double cell = std::max(lengths[lengths.size() / 2], extent / 65536.0), tol = 1e-7 * extent;
     auto cell_key = [&](const dl::Vec3& p, int dx, int dy, int dz) {
-      const auto c = [&](double v, double l, int d) { return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor((v - l) / cell)) + d + 1) & 0x1fffffu; };
+      const auto c = [&](double v, double l, int d) {
+        return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor((v - l) / cell)) + d + 1) & 0x1fffffu;
+      };
       return c(p.x, lo.x, dx) | c(p.y, lo.y, dy) << 21 | c(p.z, lo.z, dz) << 42;
     };
     std::unordered_map<std::uint64_t, std::vector<dl::Vec3>> grid;
-    for (const auto& p : g.positions) {
-      auto& bucket = grid[cell_key(p, 0, 0, 0)];
-      if (std::find(bucket.begin(), bucket.end(), p) == bucket.end()) bucket.push_back(p);
+    {
+      struct PosHash {
+        std::size_t operator()(const dl::Vec3& p) const {
+          return std::hash<double>{}(p.x) * 1000003u ^ std::hash<double>{}(p.y) * 10007u ^ std::hash<double>{}(p.z);
+        }
+      };
+      std::unordered_set<dl::Vec3, PosHash> distinct(g.positions.begin(), g.positions.end());
+      for (const auto& p : distinct) grid[cell_key(p, 0, 0, 0)].push_back(p);
     }
     // Parameter t ∈ (0, 1) of p strictly inside segment ab, or −1.
     auto inside = [&](const dl::Vec3& p, const dl::Vec3& a, const dl::Vec3& b) {
@@ -312,9 +351,9 @@ class PrtScene {
       if (glm::length(p - a - (along / len) * ab) > tol) return -1.0;
       return along / len;
     };
-    auto t_points_of = [&](const dl::Vec3& a, const dl::Vec3& b, std::vector<dl::Vec3>& found) {
-      const double len = glm::length(b - a);
-      const int steps = static_cast<int>(std::ceil(len / cell));
+    std::vector<dl::Vec3> candidates;
+    auto t_points_of = [&](const dl::Vec3& a, const dl::Vec3& b) {
+      const int steps = static_cast<int>(std::ceil(glm::length(b - a) / cell));
       for (int k = 0; k <= steps; ++k) {
         const dl::Vec3 q = a + (steps > 0 ? static_cast<double>(k) / steps : 0.0) * (b - a);
         for (int dz = -1; dz <= 1; ++dz)
@@ -323,45 +362,62 @@ class PrtScene {
               const auto it = grid.find(cell_key(q, dx, dy, dz));
               if (it == grid.end()) continue;
               for (const dl::Vec3& p : it->second)
-                if (inside(p, a, b) > 0.0 && std::find(found.begin(), found.end(), p) == found.end()) found.push_back(p);
+                if (inside(p, a, b) > 0.0 && std::find(candidates.begin(), candidates.end(), p) == candidates.end())
+                  candidates.push_back(p);
             }
       }
     };
-    struct Corner {
-      dl::Vec3 p, n;
+    auto lexicographically_less = [](const dl::Vec3& x, const dl::Vec3& y) {
+      return std::tie(x.x, x.y, x.z) < std::tie(y.x, y.y, y.z);
     };
-    std::vector<std::array<Corner, 3>> t_stack, stack;
-    std::vector<dl::Vec3> candidates;
+    std::vector<std::array<Corner, 3>> stack;
     for (std::size_t t = 0; t < g.triangles.size(); ++t) {
-      const auto& tri = g.triangles[t];
-      const std::array<Corner, 3> whole{Corner{g.positions[tri[0]], g.normals[tri[0]]},
-                                        Corner{g.positions[tri[1]], g.normals[tri[1]]},
-                                        Corner{g.positions[tri[2]], g.normals[tri[2]]}};
+      const std::array<Corner, 3> whole = corners(g, t);
       candidates.clear();
       for (int e = 0; e < 3; ++e)
-        t_points_of(whole[static_cast<std::size_t>(e)].p, whole[static_cast<std::size_t>((e + 1) % 3)].p, candidates);
-      t_stack.push_back(whole);
-      while (!t_stack.empty()) {  // step 1: split at the T-vertices
-        const std::array<Corner, 3> c = t_stack.back();
-        t_stack.pop_back();
+        t_points_of(whole[static_cast<std::size_t>(e)].p, whole[static_cast<std::size_t>((e + 1) % 3)].p);
+      if (candidates.empty()) {
+        mb.add(whole, t);
+        continue;
+      }
+      stack.push_back(whole);
+      while (!stack.empty()) {
+        const std::array<Corner, 3> c = stack.back();
+        stack.pop_back();
         bool split = false;
         for (int e = 0; e < 3 && !split; ++e) {
           const Corner& a = c[static_cast<std::size_t>(e)];
           const Corner& b = c[static_cast<std::size_t>((e + 1) % 3)];
           const Corner& o = c[static_cast<std::size_t>((e + 2) % 3)];
           for (const dl::Vec3& p : candidates) {
-            const double u = inside(p, a.p, b.p);
-            if (u < 0.0) continue;
-            const Corner m{p, glm::normalize((1.0 - u) * a.n + u * b.n)};
-            t_stack.push_back({a, m, o});
-            t_stack.push_back({m, b, o});
+            if (inside(p, a.p, b.p) < 0.0) continue;
+            // The normal from the edge's smaller end: the same for the triangle on the other side.
+            const bool a_first = lexicographically_less(a.p, b.p);
+            const Corner& e0 = a_first ? a : b;
+            const Corner& e1 = a_first ? b : a;
+            const double u = inside(p, e0.p, e1.p);
+            const Corner m{p, e0.n == e1.n ? e0.n : glm::normalize((1.0 - u) * e0.n + u * e1.n)};
+            stack.push_back({a, m, o});
+            stack.push_back({m, b, o});
             split = true;
             break;
           }
         }
-        if (!split) stack.push_back(c);
+        if (!split) mb.add(c, t);
       }
-      while (!stack.empty()) {  // step 2: conforming bisection
+    }
+    return std::move(mb.out);
+  }
+
+  // Step 2 on a T-junction-free mesh; `bisected` (if given) says whether any edge was longer than max_edge_m.
+  static std::optional<dl::SceneGeometry> bisect(const dl::SceneGeometry& g, double max_edge_m, std::size_t max_triangles,
+                                                 bool* bisected = nullptr) {
+    MeshBuilder mb(g);
+    if (bisected) *bisected = false;
+    std::vector<std::array<Corner, 3>> stack;
+    for (std::size_t t = 0; t < g.triangles.size(); ++t) {
+      stack.push_back(corners(g, t));
+      while (!stack.empty()) {
         const std::array<Corner, 3> c = stack.back();
         stack.pop_back();
         int longest = -1;
@@ -374,15 +430,11 @@ class PrtScene {
           }
         }
         if (longest < 0) {
-          if (out.triangles.size() >= max_triangles) return std::nullopt;
-          out.triangles.push_back({vertex(c[0].p, c[0].n), vertex(c[1].p, c[1].n), vertex(c[2].p, c[2].n)});
-          out.triangle_reflectance.push_back(g.triangle_reflectance[t]);
-          if (!g.triangle_glazing.empty()) out.triangle_glazing.push_back(g.triangle_glazing[t]);
-          if (!g.triangle_one_sided.empty()) out.triangle_one_sided.push_back(g.triangle_one_sided[t]);
-          if (!g.triangle_diffuse_transmittance.empty())
-            out.triangle_diffuse_transmittance.push_back(g.triangle_diffuse_transmittance[t]);
+          if (mb.out.triangles.size() >= max_triangles) return std::nullopt;
+          mb.add(c, t);
           continue;
         }
+        if (bisected) *bisected = true;
         const Corner& a = c[static_cast<std::size_t>(longest)];
         const Corner& b = c[static_cast<std::size_t>((longest + 1) % 3)];
         const Corner& o = c[static_cast<std::size_t>((longest + 2) % 3)];
@@ -391,7 +443,13 @@ class PrtScene {
         stack.push_back({m, b, o});
       }
     }
-    return out;
+    return std::move(mb.out);
+  }
+
+  /// Steps 1 and 2; max_edge_m = ∞: step 1 only. nullopt once more than max_triangles would be written.
+  static std::optional<dl::SceneGeometry> conforming_refine(const dl::SceneGeometry& g, double max_edge_m,
+                                                            std::size_t max_triangles) {
+    return bisect(split_t_junctions(g), max_edge_m, max_triangles);
   }
   /// Without a budget.
   static dl::SceneGeometry conforming_refine(const dl::SceneGeometry& g, double max_edge_m) {
@@ -399,12 +457,19 @@ class PrtScene {
   }
 
   /// --max-edge auto: the first of 0.25, 0.5, 1, … m whose refinement stays within max_triangles (if even
-  /// the T-junction split alone exceeds it, that split alone). Fills the edge chosen (∞ for none).
+  /// the T-junction split alone exceeds it, or no edge is that long, the split alone). Fills the edge
+  /// chosen (∞ for none). The T-junction split runs once.
   static dl::SceneGeometry refine_within(const dl::SceneGeometry& g, std::size_t max_triangles, double& edge_m) {
-    for (edge_m = kAutoMaxEdgeStart_m; edge_m <= 1e6; edge_m *= 2.0)
-      if (auto r = conforming_refine(g, edge_m, max_triangles)) return std::move(*r);
+    dl::SceneGeometry split = split_t_junctions(g);
+    if (split.triangles.size() <= max_triangles)
+      for (edge_m = kAutoMaxEdgeStart_m;; edge_m *= 2.0) {
+        bool bisected = false;
+        auto r = bisect(split, edge_m, max_triangles, &bisected);
+        if (!bisected) break;  // no edge this long: the split mesh itself
+        if (r) return std::move(*r);
+      }
     edge_m = std::numeric_limits<double>::infinity();
-    return conforming_refine(g, edge_m);
+    return split;
   }
   static constexpr double kAutoMaxEdgeStart_m = 0.25;
 

@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <limits>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -177,6 +178,12 @@ TEST(RenderCli, ReferenceImageReadsTheAnalyticOpenGroundAndComparesThePrtRender)
   EXPECT_NE(r.out.find("| ground |"), std::string::npos) << r.out;  // per material
   EXPECT_EQ(r.out.find("n/a"), std::string::npos) << r.out;          // the noise correction from Y_se
   EXPECT_TRUE(fs::exists(dir / "error.png"));
+  render::ImageF bad_se = img.extra.at("Y_se");  // a reference whose noise channel is not finite
+  bad_se.at(3, 4) = std::numeric_limits<float>::quiet_NaN();
+  apps::write_exr(dir / "bad_se.exr", &*img.Y, nullptr, img.attributes, {{"Y_se", &bad_se}});
+  const Result nan_se = run(view + "--exr " + (dir / "z.exr").string() + " --compare " + (dir / "bad_se.exr").string());
+  EXPECT_EQ(nan_se.status, 2) << nan_se.err;
+  EXPECT_NE(nan_se.err.find("Y_se at pixel 3,4"), std::string::npos) << nan_se.err;
   const Result bad = run(view + "--exr " + (dir / "x.exr").string() + " --compare " + (dir / "missing.exr").string());
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.err.find("missing.exr"), std::string::npos) << bad.err;
@@ -191,7 +198,8 @@ TEST(RenderCli, ReferenceImageReadsTheAnalyticOpenGroundAndComparesThePrtRender)
 // against the per-pixel reference: the sun's per-pixel rays (--shadow rays, the default) leave no wall-
 // junction pixel above 1.5 × the reference — the shadow map's offset lit a strip of floor at the foot of the
 // wall the sun grazes, and the corner vertices' leaks lit the ceiling; references/render_accuracy.md has the
-// full-size table. Reference: 512 paths per pixel (~10 % SE per pixel, so 1.5 × is ≥ 5 σ away).
+// full-size table. Reference: 2048 paths per pixel (~5 % SE per pixel, so 1.5 × is ~10 σ away; at 512
+// paths, 11 % SE, a junction pixel of 198 reached 1.52 × by noise). Measured: max 1.32 ×; --shadow map: 11.9 ×.
 TEST(RenderCli, DefaultRenderOfTheRoomHasNoBrightWallJunctions) {
   const fs::path dir = temp_dir() / "room_reference";
   fs::create_directories(dir);
@@ -199,7 +207,7 @@ TEST(RenderCli, DefaultRenderOfTheRoomHasNoBrightWallJunctions) {
                            "--camera-position 2,5.8,1.6 --camera-target 2,0,1.2 --fov 70 --width 64 --height 36 "
                            "--lat 51.48 --lon 0 --time 2026-03-20T12:00:00Z --sky cie:12 --quiet ";
   const fs::path ref = dir / "ref.exr";
-  const Result rr = run(view + "--reference --paths 512 --reference-bounces 8 --exr " + ref.string());
+  const Result rr = run(view + "--reference --paths 2048 --reference-bounces 8 --exr " + ref.string());
   ASSERT_EQ(rr.status, 0) << rr.err;
   const Result r = run(view + "--exr " + (dir / "prt.exr").string() + " --compare " + ref.string());
   SKIP_WITHOUT_GL(r);
@@ -219,7 +227,7 @@ TEST(RenderCli, DefaultRenderOfTheRoomHasNoBrightWallJunctions) {
   EXPECT_GT(std::stoi(junctions[2]), 50) << r.out;
   EXPECT_EQ(std::stoi(junctions[9]), 0) << r.out;
   EXPECT_LT(std::abs(std::stod(all[3])), 5.0) << r.out;  // bias, %
-  EXPECT_LT(std::stod(all[4]), 15.0) << r.out;            // mean abs., % (with the reference's ~10 % noise)
+  EXPECT_LT(std::stod(all[4]), 10.0) << r.out;            // mean abs., % (measured 5.6, with the reference's noise)
 }
 
 TEST(RenderCli, BadInputExitsTwoNamingTheOption) {

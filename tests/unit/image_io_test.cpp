@@ -119,6 +119,7 @@ TEST_F(ImageIo, ExrExtraChannelsRoundTrip) {
   EXPECT_THROW(apps::write_exr(m_dir / "b.exr", &Y, nullptr, {}, {{"Y_se", &small}}), dl::InvalidArgument);
   EXPECT_THROW(apps::write_exr(m_dir / "b.exr", &Y, nullptr, {}, {{"R", &se}}), dl::InvalidArgument);
   EXPECT_THROW(apps::write_exr(m_dir / "b.exr", &Y, nullptr, {}, {{"Y_se", nullptr}}), dl::InvalidArgument);
+  EXPECT_THROW(apps::write_exr(m_dir / "b.exr", &Y, nullptr, {}, {{"Y_se", &se}, {"Y_se", &se}}), dl::InvalidArgument);
   EXPECT_FALSE(fs::exists(m_dir / "b.exr"));
 }
 

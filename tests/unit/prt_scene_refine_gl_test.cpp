@@ -130,6 +130,36 @@ TEST(ConformingRefine, InputTJunctionsAreSplit) {
   EXPECT_EQ(o.max_edge_m(), 0.0);
 }
 
+// A T-vertex on an edge that two triangles of one smooth surface share (they see it in opposite
+// directions) must become one vertex of both: its normal comes from the edge's smaller end, whichever
+// triangle splits first. A slanted quad with a different normal at each corner, its diagonal met by a
+// corner of another triangle at 37 % of its length.
+TEST(ConformingRefine, SharedEdgeGetsOneTVertex) {
+  dl::SceneGeometry g;
+  const Vec3 p[4] = {{0, 0, 0}, {1.3, 0.1, 0.2}, {1.4, 1.2, 0.5}, {0.1, 1.1, 0.3}};
+  const Vec3 n[4] = {glm::normalize(Vec3{0.1, -0.3, 1}), glm::normalize(Vec3{0.2, 0.1, 1}), glm::normalize(Vec3{-0.1, 0.2, 1}),
+                     glm::normalize(Vec3{0.3, 0.3, 1})};
+  for (int k = 0; k < 4; ++k) {
+    g.positions.push_back(p[k]);
+    g.normals.push_back(n[k]);
+  }
+  g.triangles = {{0, 1, 2}, {0, 2, 3}};
+  const Vec3 t = p[0] + 0.37 * (p[2] - p[0]);  // on the shared diagonal 0–2
+  const auto base = static_cast<std::uint32_t>(g.positions.size());
+  for (const Vec3& q : {t, t + Vec3{0, 0, 1}, t + Vec3{0.2, 0, 1}}) {
+    g.positions.push_back(q);
+    g.normals.push_back({0, 1, 0});
+  }
+  g.triangles.push_back({base, base + 1, base + 2});
+  g.triangle_reflectance.assign(3, 0.5);
+  const dl::SceneGeometry r = apps::glprt::PrtScene::conforming_refine(g, std::numeric_limits<double>::infinity());
+  int at_t = 0;
+  for (std::size_t v = 0; v < r.positions.size(); ++v)
+    if (r.positions[v] == t && r.normals[v] != Vec3{0, 1, 0}) ++at_t;
+  EXPECT_EQ(at_t, 1) << "the two halves of the quad split the diagonal with different normals";
+  EXPECT_EQ(r.triangles.size(), 5u);
+}
+
 TEST(ConformingRefine, PanesStayPanes) {
   dl::SceneGeometry g = tetrahedron();
   g.glazings = {dl::Glazing{dl::GlazingModel::Neutral, 0.5, 1.52}};

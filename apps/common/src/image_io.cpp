@@ -1,5 +1,6 @@
 #include "apps/image_io.hpp"
 
+#include <algorithm>
 #include <cstddef>
 #include <cstring>
 #include <exception>
@@ -69,6 +70,8 @@ void write_exr(const fs::path& path, const render::ImageF* Y, const render::Imag
                                 std::to_string(w) + "x" + std::to_string(h));
     if (c.name.empty() || c.name == "Y" || c.name == "R" || c.name == "G" || c.name == "B")
       throw dl::InvalidArgument("EXR '" + path.string() + "': extra channel name '" + c.name + "' is reserved or empty");
+    if (std::count_if(extra.begin(), extra.end(), [&](const ExrChannel& o) { return o.name == c.name; }) > 1)
+      throw dl::InvalidArgument("EXR '" + path.string() + "': extra channel '" + c.name + "' given twice");
   }
   Imf::Header header(w, h);
   header.compression() = Imf::ZIP_COMPRESSION;
@@ -144,7 +147,9 @@ ExrImage read_exr(const fs::path& path) {
     }
     for (auto c = channels.begin(); c != channels.end(); ++c) {
       const std::string name = c.name();
-      if (name == "Y" || name == "R" || name == "G" || name == "B" || c.channel().type != Imf::FLOAT) continue;
+      if (name == "Y" || name == "R" || name == "G" || name == "B" || c.channel().type != Imf::FLOAT ||
+          c.channel().xSampling != 1 || c.channel().ySampling != 1)
+        continue;  // (subsampled channels are not read)
       render::ImageF& img = out.extra.emplace(name, render::ImageF(out.width, out.height)).first->second;
       fb.insert(name, Imf::Slice::Make(Imf::FLOAT, img.data(), dw, sizeof(float), sizeof(float) * row));
     }

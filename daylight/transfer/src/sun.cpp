@@ -391,7 +391,6 @@ SunBounceGather::SunBounceGather(const RayScene& scene, std::span<const SamplePo
         std::vector<RTCRayHit> hits;
         for (std::size_t i = r.begin(); i != r.end(); ++i) {
           const std::size_t k = first + i;
-          per_side[k].reserve(static_cast<std::size_t>(m_vertex_rays));
           gather_hits(impl, m_vertex_origin[k], m_vertex_normal[k], m_vertex_rays,
                       point_seed(seed, kStreamSunGather + 16, frontier[i]), dirs, hits,
                       [&](std::uint32_t tri, float u, float w, float tau) {

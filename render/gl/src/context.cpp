@@ -20,23 +20,26 @@ std::string Functions::load(ProcLoader loader) {
   RENDER_GL_FUNCTIONS(RENDER_GL_LOAD)
 #undef RENDER_GL_LOAD
   PolygonOffsetClamp = reinterpret_cast<PFNGLPOLYGONOFFSETCLAMPPROC>(loader("glPolygonOffsetClamp"));
-  if (PolygonOffsetClamp == nullptr)
-    PolygonOffsetClamp = reinterpret_cast<PFNGLPOLYGONOFFSETCLAMPPROC>(loader("glPolygonOffsetClampEXT"));
+  PolygonOffsetClampEXT = reinterpret_cast<PFNGLPOLYGONOFFSETCLAMPPROC>(loader("glPolygonOffsetClampEXT"));
   return missing;
 }
 
-bool Functions::has_polygon_offset_clamp() const {
-  if (PolygonOffsetClamp == nullptr) return false;
+PFNGLPOLYGONOFFSETCLAMPPROC Functions::polygon_offset_clamp() const {
   GLint major = 0, minor = 0, count = 0;
   GetIntegerv(GL_MAJOR_VERSION, &major);
   GetIntegerv(GL_MINOR_VERSION, &minor);
-  if (major > 4 || (major == 4 && minor >= 6)) return true;
+  bool core = major > 4 || (major == 4 && minor >= 6), ext = false;
   GetIntegerv(GL_NUM_EXTENSIONS, &count);
   for (GLint i = 0; i < count; ++i) {
     const auto* e = reinterpret_cast<const char*>(GetStringi(GL_EXTENSIONS, static_cast<GLuint>(i)));
-    if (e && (std::string(e) == "GL_ARB_polygon_offset_clamp" || std::string(e) == "GL_EXT_polygon_offset_clamp")) return true;
+    if (e == nullptr) continue;
+    const std::string name(e);
+    core = core || name == "GL_ARB_polygon_offset_clamp";
+    ext = ext || name == "GL_EXT_polygon_offset_clamp";
   }
-  return false;
+  if (core && PolygonOffsetClamp) return PolygonOffsetClamp;
+  if (ext && PolygonOffsetClampEXT) return PolygonOffsetClampEXT;
+  return nullptr;
 }
 
 void Context::load_functions(ProcLoader loader) {

@@ -554,7 +554,7 @@ Renderer::Renderer(Context& context, int width, int height) : m_context(context)
   m_scene_program = compile_program(gl, scene_vertex_source(), scene_fragment_source());
   m_shadow_program = compile_program(gl, position_vertex_source("u_light_view_proj"), kShadowFragment);
   m_sky_program = compile_program(gl, sky_vertex_source(), sky_fragment_source());
-  m_offset_clamp = gl.has_polygon_offset_clamp();
+  m_offset_clamp = gl.polygon_offset_clamp();
   gl.CreateVertexArrays(1, &m_vao);
   gl.CreateBuffers(1, &m_dummy_buffer);
   const float zeros[4] = {0.0f, 0.0f, 0.0f, 0.0f};
@@ -886,7 +886,7 @@ void Renderer::render_shadow_map() {
   gl.Disable(GL_CULL_FACE);
   gl.Enable(GL_POLYGON_OFFSET_FILL);
   if (m_offset_clamp)  // clamp in window depth: depth 0…1 spans m_shadow_depth_range_m
-    gl.PolygonOffsetClamp(m_settings.slope_bias, m_settings.constant_bias,
+    m_offset_clamp(m_settings.slope_bias, m_settings.constant_bias,
                           static_cast<float>(static_cast<double>(m_settings.max_bias_texels) * m_shadow_texel_m /
                                              m_shadow_depth_range_m));
   else

@@ -370,9 +370,10 @@ void sun_visibility_by_group(const RayScene& scene, std::span<const SamplePoint>
 ///      shadow ray per stored hit (sharp sun patches), later bounces from the vertices.
 /// (Cosine-weighted estimator of E = ∫ L cos dω with the hit's radiance L = ρ E/π.) Cost per frame:
 /// stored point hits + stored vertex hits shadow rays (exact_vertex_hits) or + vertices, and (k − 2) ×
-/// stored vertex hits multiply-adds.
+/// sparse-row entries multiply-adds (the vertex sides' hits merged per side they interpolate from, built
+/// once: at most 3 per hit, 6 on translucent surfaces; equal to the per-hit sums to rounding).
 /// Memory: 12 bytes per stored hit (triangle and barycentrics; 16 in a glazed scene, with τ of the panes on
-/// the way); the points' hits only up to 256 MB
+/// the way) and 12 per sparse-row entry plus 8 per vertex side; the points' hits only up to 256 MB
 /// (kPointHitMemoryLimitBytes; beyond, each frame traces them again). bounces = 0 gives 0.
 class SunBounceGather {
  public:

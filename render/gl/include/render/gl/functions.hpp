@@ -101,11 +101,12 @@ struct Functions {
 #define RENDER_GL_DECLARE(name, type) type name = nullptr;
   RENDER_GL_FUNCTIONS(RENDER_GL_DECLARE)
 #undef RENDER_GL_DECLARE
-  /// Optional (GL 4.6, ARB/EXT_polygon_offset_clamp): the address the loader gives for glPolygonOffsetClamp
-  /// or …EXT, null when it gives none. Loaders may return addresses for unsupported names: use it only
-  /// after has_polygon_offset_clamp() (which needs the context current).
-  PFNGLPOLYGONOFFSETCLAMPPROC PolygonOffsetClamp = nullptr;
-  bool has_polygon_offset_clamp() const;
+  /// Optional (GL 4.6 or ARB_polygon_offset_clamp: glPolygonOffsetClamp; EXT_polygon_offset_clamp:
+  /// glPolygonOffsetClampEXT): the addresses the loader gives. Loaders may return addresses for names the
+  /// driver does not support: use polygon_offset_clamp(), which checks the version and extensions.
+  PFNGLPOLYGONOFFSETCLAMPPROC PolygonOffsetClamp = nullptr, PolygonOffsetClampEXT = nullptr;
+  /// The entry point that matches what the current context supports, or null (needs the context current).
+  PFNGLPOLYGONOFFSETCLAMPPROC polygon_offset_clamp() const;
 
   /// Loads every entry point through `loader`; returns an empty string on success, else the names of the
   /// entry points the loader did not provide (the table is then unusable).

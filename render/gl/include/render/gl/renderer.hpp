@@ -276,7 +276,7 @@ class Renderer {
   /// width × height of this renderer, values in [0, 1]. InvalidArgument otherwise.
   void set_screen_sun_visibility(const render::ImageF& visibility);
   /// Whether the shadow pass clamps its offset (RenderSettings::max_bias_texels; false: the GL lacks it).
-  bool clamps_shadow_bias() const { return m_offset_clamp; }
+  bool clamps_shadow_bias() const { return m_offset_clamp != nullptr; }
 
   /// Per-frame lighting; sky_coefficients must hold at least bands² values (extra bands are ignored,
   /// missing ones throw). Uploads bands² floats and one uniform block.
@@ -320,8 +320,9 @@ class Renderer {
   RenderSettings m_settings;
   Lighting m_lighting;
   bool m_shadow_dirty = true;
-  bool m_offset_clamp = false;
-  unsigned m_screen_sun = 0;    // SunShadow::Screen: R32F, width × height (0: not set)  // glPolygonOffsetClamp available (RenderSettings::max_bias_texels)
+  // glPolygonOffsetClamp or …EXT as the GL offers it (RenderSettings::max_bias_texels), null without
+  PFNGLPOLYGONOFFSETCLAMPPROC m_offset_clamp = nullptr;
+  unsigned m_screen_sun = 0;  // SunShadow::Screen: R32F, width × height (0: not set)
   Vec3 m_shadow_sun{0.0};
   std::array<float, 16> m_light_view_proj{};
   double m_shadow_texel_m = 0.0;
