@@ -46,7 +46,7 @@ struct PrtSceneOptions : apps::SceneFrameOptions {
   int bands = 4;                  ///< [1, 8]
   int rays = 256;                 ///< transfer rays per vertex, [16, 65536]
   int bounces = 8;                ///< [0, 8]
-  /// "auto" (refine_within: 0.25 m, doubled until within max_triangles), "0" (no refinement; T-junctions
+  /// "auto" (refine_within: 0.2 m, doubled until within max_triangles), "0" (no refinement; T-junctions
   /// are still split) or metres in [0.001, 1000]
   std::string max_edge = "auto";
   int max_triangles = 200000;     ///< --max-edge auto's budget of rendered triangles, [1, 1e8]
@@ -62,7 +62,7 @@ struct PrtSceneOptions : apps::SceneFrameOptions {
     app.add_option("--bounces", bounces, "Interreflection bounces in the transfer, [0, 8]")->capture_default_str();
     app.add_option("--max-edge", max_edge,
                    "Refine triangles longer than this for per-vertex lighting [m], [0.001, 1000]; 0 = off; auto = "
-                   "0.25 m, doubled until the mesh fits --max-triangles")
+                   "0.2 m, doubled until the mesh fits --max-triangles")
         ->capture_default_str();
     app.add_option("--max-triangles", max_triangles, "Triangle budget of --max-edge auto, [1, 1e8]")
         ->capture_default_str();
@@ -456,7 +456,7 @@ class PrtScene {
     return *conforming_refine(g, max_edge_m, std::numeric_limits<std::size_t>::max());
   }
 
-  /// --max-edge auto: the first of 0.25, 0.5, 1, … m whose refinement stays within max_triangles (if even
+  /// --max-edge auto: the first of 0.2, 0.4, 0.8, … m whose refinement stays within max_triangles (if even
   /// the T-junction split alone exceeds it, or no edge is that long, the split alone). Fills the edge
   /// chosen (∞ for none). The T-junction split runs once.
   static dl::SceneGeometry refine_within(const dl::SceneGeometry& g, std::size_t max_triangles, double& edge_m) {
@@ -471,7 +471,10 @@ class PrtScene {
     edge_m = std::numeric_limits<double>::infinity();
     return split;
   }
-  static constexpr double kAutoMaxEdgeStart_m = 0.25;
+  // 0.2 m: the side-lit room's interior within 6 % (cie:12) and 8 % (overcast) RMS of the reference with no
+  // junction pixel above 1.5 × (0.25 m left one at 1.50 ×), 1.3–1.6 s of precomputation
+  // (references/render_accuracy.md).
+  static constexpr double kAutoMaxEdgeStart_m = 0.2;
 
   /// Per-vertex sun visibility and interreflected sun (per lux of E_vn) for this sky's sun; zeros without
   /// a sun. `visibility` / `bounce` select what is recomputed.

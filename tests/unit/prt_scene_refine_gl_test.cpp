@@ -111,13 +111,15 @@ TEST(ConformingRefine, InputTJunctionsAreSplit) {
     EXPECT_NEAR(area(r), area(g), 1e-9 * area(g)) << edge_m;
     for (const auto& [edge, count] : edge_counts(r)) ASSERT_EQ(count, 2) << "a T-junction left at max edge " << edge_m;
   }
-  // The budget: exactly the 0.5 m mesh's triangles → 0.25 m is over it, 0.5 m is chosen.
-  const std::size_t budget = apps::glprt::PrtScene::conforming_refine(g, 0.5).triangles.size();
-  EXPECT_GT(apps::glprt::PrtScene::conforming_refine(g, 0.25).triangles.size(), budget);
-  EXPECT_FALSE(apps::glprt::PrtScene::conforming_refine(g, 0.25, budget).has_value());
+  // The budget: exactly the triangles of the mesh at twice the start edge → the start edge is over it, twice
+  // the start is chosen.
+  const double start_m = apps::glprt::PrtScene::kAutoMaxEdgeStart_m;
+  const std::size_t budget = apps::glprt::PrtScene::conforming_refine(g, 2.0 * start_m).triangles.size();
+  EXPECT_GT(apps::glprt::PrtScene::conforming_refine(g, start_m).triangles.size(), budget);
+  EXPECT_FALSE(apps::glprt::PrtScene::conforming_refine(g, start_m, budget).has_value());
   double edge_m = 0.0;
   const dl::SceneGeometry r = apps::glprt::PrtScene::refine_within(g, budget, edge_m);
-  EXPECT_EQ(edge_m, 0.5);
+  EXPECT_EQ(edge_m, 2.0 * start_m);
   EXPECT_EQ(r.triangles.size(), budget);
   apps::glprt::PrtScene::refine_within(g, 10, edge_m);  // even the T-junction split alone is over 10
   EXPECT_TRUE(std::isinf(edge_m));
