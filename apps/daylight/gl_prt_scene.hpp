@@ -1,8 +1,8 @@
 #pragma once
-// Shared by `daylight render` and `daylight view` (cmd_gl_render.cpp, cmd_gl_view.cpp): a scene file →
-// the renderer's per-vertex arrays. Steps: load (apps::SceneFrameOptions: SCENE, --up, --north, --units,
-// --materials, as every program) → optional refinement of
-// large triangles (per-vertex transfer needs vertex density) → vertices split where reflectance differs
+// Shared by `daylight render`, `view` and `animate` (cmd_gl_*.cpp): a scene file → the renderer's per-vertex
+// arrays. Steps: load (apps::SceneFrameOptions: SCENE, --up, --north, --units, --materials, as every
+// program) → the input's T-junctions split, then large triangles refined (--max-edge, auto by default: per-
+// vertex transfer needs vertex density; conforming_refine) → vertices split where reflectance differs
 // (one ρ per vertex) → vertex transfer with Embree (dl::compute_transfer, vertex output, k bounces) →
 // float arrays. Per sun direction: per-vertex sun visibility (one ray or several over the disc) and the
 // sun's interreflected illuminance per lux of E_vn (dl::SunBounceGather), both optional.
