@@ -236,10 +236,16 @@ int run(Options o) {
     ts.focus_lo = glm::min(ts.focus_lo, s.position);
     ts.focus_hi = glm::max(ts.focus_hi, s.position);
   }
+  // The sun's interreflection reuses the bounce pass's gathers when this run computes the transfer.
+  // (A transfer read from a file has none: the sun gather traces its own, the same estimator with other
+  // rays, so its interreflected sun light differs from a fresh run's within that part's noise.)
+  dl::TracedGathers gathers;
+  ts.keep_gather_hits = illuminance && sky && sky->has_sun() && settings.bounces > 0;
   if (!have) {
     // The study's two-pass transfer: the direct light (SH rays, or the sky-patch quadrature), then the
     // interreflection on the refined mesh (dl::compute_sensor_transfer).
     auto t = dl::compute_sensor_transfer(geometry, points, ts, [&](double f) { return bar.update(f); });
+    gathers = std::move(t.gathers);
     bar.finish();
     const std::string summary = t.summary();
     note(o, summary);
@@ -288,7 +294,8 @@ int run(Options o) {
       sun_direct[i] = dl::direct_sun_illuminance_lx(vis[i], sky->sun_normal_illuminance_lx(), glm::dot(points[i].normal, s));
     if (settings.bounces > 0 && scene->any_reflectance()) {
       const dl::SunBounceGather gather(*scene, points, settings.sun_bounce_rays, settings.seed + 7, settings.threads,
-                                       settings.bounces, settings.bounce_rays);
+                                       settings.bounces, settings.bounce_rays,
+                                       dl::SunBounceGather::kPointHitMemoryLimitBytes, std::move(gathers));
       gather.evaluate(s, sky->sun_normal_illuminance_lx(), sky->sun_angular_radius_rad(), ss, sun_ir);
     }
   }

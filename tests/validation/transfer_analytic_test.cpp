@@ -274,6 +274,101 @@ TEST(TransferAnalytic, SunInterreflectionRetracedBeyondTheMemoryLimitIsIdentical
   EXPECT_EQ(by_cull[0], by_cull[1]);
 }
 
+TEST(TransferAnalytic, SunInterreflectionFromTheTransfersGathersAgainstBruteForce) {
+  // The study's path: the bounce pass keeps its gathers (keep_gather_hits) and the sun gather takes them
+  // instead of tracing its own vertex sides and half of its point rays. The same open box and sun as above,
+  // against the path tracer with the same tolerance.
+  dl::SceneGeometry g;
+  add_open_box_inward(g, 2, 2, 1.5, 0.6);
+  std::vector<dl::SamplePoint> pts{{{1, 1, 1.0}, {0, 0, -1}}, {{0.2, 1, 0.5}, {1, 0, 0}}, {{1.5, 0.5, 0.2}, {0, 0, 1}}};
+  dl::SensorTransferSettings s;
+  s.direct_rays = 256;
+  s.bounce_rays = 256;
+  s.sensor_bounce_rays = 256;
+  s.bounces = 8;
+  s.max_edge_m = 0.25;
+  s.keep_gather_hits = true;
+  auto t = dl::compute_sensor_transfer(g, pts, s);
+  ASSERT_EQ(t.gathers.sides.point.size(), t.bounce_stats.vertex_points);
+  ASSERT_EQ(t.gathers.sensors.point.size(), pts.size());
+  EXPECT_EQ(t.gathers.sensors.rays, std::vector<std::uint32_t>(pts.size(), 256u));
+  // Each side's merged row is its hits' ρ × barycentrics / N (ρ = 0.6 everywhere; the box is opaque).
+  const dl::GatherHits& sides = t.gathers.sides;
+  for (std::size_t r = 0; r < sides.point.size(); ++r) {
+    double merged = 0.0;
+    for (std::size_t i = sides.merged_offsets[r]; i < sides.merged_offsets[r + 1]; ++i) merged += static_cast<double>(sides.merged_weight[i]);
+    const double hits = static_cast<double>(sides.offsets[r + 1] - sides.offsets[r]);
+    ASSERT_NEAR(merged, 0.6 * hits / sides.rays[r], 1e-5) << r;
+  }
+  const Vec3 sun = dl::direction_from_horizontal(dl::deg_to_rad(60.0), dl::deg_to_rad(120.0));
+  const double E_vn = 90000.0;
+  dl::TracedGathers unmerged = t.gathers;  // the same hits, rows merged by the gather itself
+  unmerged.sides.merged_offsets = {0};
+  unmerged.sides.merged_side.clear();
+  unmerged.sides.merged_weight.clear();
+  const dl::SunBounceGather gather(*t.scene, pts, 512, 7, 0, 8, 256, dl::SunBounceGather::kPointHitMemoryLimitBytes,
+                                   std::move(t.gathers));
+  const dl::SunBounceGather own_rows(*t.scene, pts, 512, 7, 0, 8, 256, dl::SunBounceGather::kPointHitMemoryLimitBytes,
+                                     std::move(unmerged));
+  EXPECT_EQ(gather.reused_sides(), gather.vertex_sides());
+  EXPECT_GT(gather.vertex_sides(), 0u);
+  EXPECT_EQ(gather.reused_points(), pts.size());
+  std::vector<double> ir(pts.size()), ir_own_rows(pts.size());
+  gather.evaluate(sun, E_vn, 0.00465, {}, ir);
+  own_rows.evaluate(sun, E_vn, 0.00465, {}, ir_own_rows);
+  dl::ReferenceSky sky;
+  sky.sky_luminance_cd_m2 = [](const Vec3&) { return 0.0; };
+  sky.has_sun = true;
+  sky.sun_direction = sun;
+  sky.sun_E_vn_lx = E_vn;
+  dl::ReferenceSettings rs;
+  rs.paths = 40000;
+  rs.bounces = 12;
+  const auto ref = dl::reference_illuminance(*t.scene, pts, sky, rs);
+  for (std::size_t p = 0; p < pts.size(); ++p) {
+    EXPECT_NEAR(ir[p], ref.parts[p].interreflected_lx, 0.05 * ref.parts[p].interreflected_lx + 3.0 * ref.standard_error_lx[p])
+        << p;
+    EXPECT_NEAR(ir_own_rows[p], ir[p], 1e-5 * ir[p]) << p;  // float merged weights: equal to ~1e-7
+  }
+}
+
+TEST(TransferAnalytic, SunGatherRefusesTracedGathersOfAnotherScene) {
+  dl::SceneGeometry g;
+  add_open_box_inward(g, 2, 2, 1.5, 0.6);
+  const std::vector<dl::SamplePoint> pts{{{1, 1, 1.0}, {0, 0, -1}}};
+  dl::SensorTransferSettings s;
+  s.direct_rays = 64;
+  s.bounce_rays = 32;
+  s.bounces = 2;
+  s.max_edge_m = 0.5;
+  s.keep_gather_hits = true;
+  const auto t = dl::compute_sensor_transfer(g, pts, s);
+  ASSERT_FALSE(t.gathers.sides.empty());
+  auto expect_refused = [&](const dl::TracedGathers& traced, const char* why) {
+    try {
+      dl::SunBounceGather(*t.scene, pts, 64, 7, 0, 2, 32, dl::SunBounceGather::kPointHitMemoryLimitBytes, traced);
+      ADD_FAILURE() << "accepted: " << why;
+    } catch (const dl::InvalidArgument& e) {
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+    }
+  };
+  dl::TracedGathers bad = t.gathers;
+  bad.sensors.point[0] = 5;  // one sensor only
+  expect_refused(bad, "sensor 5");
+  bad = t.gathers;
+  bad.sides.hits.front().triangle = 1u << 30;
+  expect_refused(bad, "hit triangle");
+  bad = t.gathers;
+  bad.sides.offsets.pop_back();
+  expect_refused(bad, "do not match");
+  bad = t.gathers;
+  bad.sides.tau.assign(bad.sides.hits.size(), 1.0f);  // τ in a scene without panes
+  expect_refused(bad, "τ");
+  bad = t.gathers;
+  bad.sides.rays[0] = 0;
+  expect_refused(bad, "rays ≥ 1");
+}
+
 TEST(TransferAnalytic, ConvergenceIsAtLeastInverseSquareRoot) {
   // A sensor looking at a window-like opening: visibility has edges. RMS error over 12 seeds at N and 16N.
   dl::SceneGeometry g;

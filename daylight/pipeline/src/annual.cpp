@@ -291,8 +291,12 @@ AnnualResult run_annual(const AnnualInput& in, const std::function<bool(double)>
   r.patch_transfer = need_patches;
   auto t0 = std::chrono::steady_clock::now();
   double c0 = process_cpu_s();
-  const auto transfer = compute_sensor_transfer(in.geometry, points, in.settings.transfer_settings(need_patches),
-                                                [&](double f) { report(0.4 * f); return true; });
+  // The Gather sun bounce reuses the bounce pass's gathers (SunBounceGather, TracedGathers).
+  const bool keep_hits = in.annual.sun_bounce == SunBounceMethod::Gather && in.settings.bounces > 0;
+  SensorTransferSettings transfer_settings = in.settings.transfer_settings(need_patches);
+  transfer_settings.keep_gather_hits = keep_hits;
+  auto transfer = compute_sensor_transfer(in.geometry, points, transfer_settings,
+                                          [&](double f) { report(0.4 * f); return true; });
   r.timings.transfer_wall_s = seconds_since(t0);
   r.timings.transfer_cpu_s = process_cpu_s() - c0;
   r.transfer_summary = transfer.summary();
@@ -319,7 +323,8 @@ AnnualResult run_annual(const AnnualInput& in, const std::function<bool(double)>
   std::unique_ptr<SunBounceGather> gather;
   if (sun_bounce == SunBounceMethod::Gather)
     gather = std::make_unique<SunBounceGather>(scene, points, in.settings.sun_bounce_rays, in.settings.seed + 7,
-                                               in.settings.threads, in.settings.bounces, in.settings.bounce_rays);
+                                               in.settings.threads, in.settings.bounces, in.settings.bounce_rays,
+                                               SunBounceGather::kPointHitMemoryLimitBytes, std::move(transfer.gathers));
   SunSettings sun_settings;
   sun_settings.disc_samples = in.settings.sun_disc_samples;
   sun_settings.threads = 1;  // hours run in parallel
@@ -400,7 +405,7 @@ AnnualResult run_annual(const AnnualInput& in, const std::function<bool(double)>
     for (std::size_t g = 0; g < G; ++g) {
       if (!((ever >> g) & 1u)) continue;
       const SceneGeometry black = with_group_black(in.geometry, group_bits, std::uint64_t{1} << g);
-      SensorTransfer t = compute_sensor_transfer(black, points, in.settings.transfer_settings(need_patches),
+      SensorTransfer t = compute_sensor_transfer(black, points, transfer_settings,
                                                  [&](double) { report(0.4); return true; });
       if (t.sky.interreflected_patches.subdivision != T.interreflected_patches.subdivision ||
           t.sky.interreflected_patches.group != T.interreflected_patches.group ||
@@ -412,7 +417,8 @@ AnnualResult run_annual(const AnnualInput& in, const std::function<bool(double)>
       if (sun_bounce == SunBounceMethod::Gather) {
         v.scene = std::move(t.scene);
         v.gather = std::make_unique<SunBounceGather>(*v.scene, points, in.settings.sun_bounce_rays, in.settings.seed + 7,
-                                                     in.settings.threads, in.settings.bounces, in.settings.bounce_rays);
+                                                     in.settings.threads, in.settings.bounces, in.settings.bounce_rays,
+                                                     SunBounceGather::kPointHitMemoryLimitBytes, std::move(t.gathers));
       }
       variant_of_group[g] = static_cast<int>(variants.size());
       variants.push_back(std::move(v));

@@ -162,8 +162,12 @@ StudyResult run_study(const StudyInput& in, const std::function<bool(double)>& p
   // compute_sensor_transfer); the refined scene serves the sun as well.
   auto t0 = std::chrono::steady_clock::now();
   std::clock_t c0 = std::clock();
-  const SensorTransferSettings ts = in.settings.transfer_settings(need_patches);
-  const auto transfer = compute_sensor_transfer(in.geometry, points, ts, [&](double f) { return report(0.9 * f); });
+  SensorTransferSettings ts = in.settings.transfer_settings(need_patches);
+  // The sun's interreflection (below) reuses the bounce pass's gathers when some time has a sun.
+  const bool sky_has_sun_model = sky_spec_has_sun(in.sky);
+  ts.keep_gather_hits = sky_has_sun_model && in.settings.bounces > 0 &&
+                      std::any_of(r.times.begin(), r.times.end(), [&](const StudyTime& st) { return sky_at(st).has_sun(); });
+  auto transfer = compute_sensor_transfer(in.geometry, points, ts, [&](double f) { return report(0.9 * f); });
   const RayScene& scene = *transfer.scene;
   r.bounce_triangles = scene.geometry().triangles.size();
   r.transfer_summary = transfer.summary();
@@ -176,7 +180,6 @@ StudyResult run_study(const StudyInput& in, const std::function<bool(double)>& p
   // for sky models with a sun.
   t0 = std::chrono::steady_clock::now();
   c0 = std::clock();
-  const bool sky_has_sun_model = sky_spec_has_sun(in.sky);
   std::unique_ptr<SunBounceGather> gather;
   SunSettings sun_settings;
   sun_settings.disc_samples = in.settings.sun_disc_samples;
@@ -195,9 +198,11 @@ StudyResult run_study(const StudyInput& in, const std::function<bool(double)>& p
     if (s.z > 0.0) sun_visibility(scene, points, s, sky.sun_angular_radius_rad(), sun_settings, st.sun_visibility);
     std::fill(sun_ir.begin(), sun_ir.end(), 0.0);
     if (sky.has_sun() && in.settings.bounces > 0 && scene.any_reflectance()) {
-      if (!gather)
+      if (!gather) {
         gather = std::make_unique<SunBounceGather>(scene, points, in.settings.sun_bounce_rays, in.settings.seed + 7,
-                                                   in.settings.threads, in.settings.bounces, in.settings.bounce_rays);
+                                                   in.settings.threads, in.settings.bounces, in.settings.bounce_rays,
+                                                   SunBounceGather::kPointHitMemoryLimitBytes, std::move(transfer.gathers));
+      }
       gather->evaluate(s, sky.sun_normal_illuminance_lx(), sky.sun_angular_radius_rad(), sun_settings, sun_ir);
     }
     const auto te = std::chrono::steady_clock::now();

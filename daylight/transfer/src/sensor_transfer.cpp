@@ -93,6 +93,7 @@ SensorTransfer compute_sensor_transfer(const SceneGeometry& geometry, std::span<
     ts.activation_sensors = s.activation_sensors;
     ts.seed = s.seed + 1;
     ts.vertex_output = s.vertex_output;
+    ts.keep_gather_hits = s.keep_gather_hits && bounce_pass;
     ts.sky_patches = 0;
     // The interreflected patches are groups of the direct ones (their means are sums of the direct means).
     if (s.bounce_sky_patches > 0) {
@@ -113,6 +114,7 @@ SensorTransfer compute_sensor_transfer(const SceneGeometry& geometry, std::span<
       for (std::size_t k = 0; k < out.sensors.ground.size(); ++k) out.sensors.ground[k] += out.sky.interreflected.ground[k];
     }
     out.vertices = std::move(b.vertices);
+    out.gathers = std::move(b.gathers);
   }
   return out;
 }

@@ -17,7 +17,7 @@ namespace {
 
 constexpr std::uint64_t kStreamSunGather = 3;
 // Stored hits: the top bit of the triangle index marks a hit on the back face (two-sided surfaces).
-constexpr std::uint32_t kBackFace = 0x80000000u;
+constexpr std::uint32_t kBackFace = StoredHit::kBackFace;
 
 // Direction k of K over the sun's disc: uniform in solid angle within the cone of half-angle r about s
 // (cos θ uniform in [cos r, 1]), a Fibonacci spiral; K = 1 is the centre.
@@ -172,6 +172,7 @@ void gather_hits(const RayScene::Impl& impl, const Vec3& o, const Vec3& n, int r
                  std::vector<Vec3>& dirs, std::vector<RTCRayHit>& hits, F&& on_hit,
                  const VertexSupport* support = nullptr, std::size_t v = 0) {
   if (!impl.scene || !impl.any_reflectance || !impl.anything_above(o, n)) return;
+  dirs.resize(static_cast<std::size_t>(rays));
   cosine_directions(n, rays, unit_double(splitmix64(h ^ 1)), unit_double(splitmix64(h ^ 2)),
                     kTwoPi * unit_double(splitmix64(h ^ 3)), dirs);
   hits.clear();
@@ -211,19 +212,15 @@ std::uint32_t hit_side(const RayScene::Impl& impl, std::uint32_t tri, bool front
              : static_cast<std::uint32_t>(x + g.positions.size());
 }
 
-// f interpolated at a stored hit (triangle with kBackFace, barycentrics) from the computed vertex sides
-// (slot[side] ≥ 0; others are 0).
-double interpolate(const RayScene::Impl& impl, const std::vector<double>& f, const std::vector<std::int32_t>& slot,
+// f interpolated at a stored hit (triangle with kBackFace, barycentrics) from the computed vertex sides:
+// face_slots[2 t + back] holds the slots of the three vertex sides face (t, back) meets (−1: not computed,
+// counts 0).
+double interpolate(const std::vector<double>& f, const std::vector<std::array<std::int32_t, 3>>& face_slots,
                    std::uint32_t hit_tri, float u, float v) {
-  const std::uint32_t tri = hit_tri & ~kBackFace;
-  const bool front = (hit_tri & kBackFace) == 0;
-  const auto& t = impl.geometry.triangles[tri];
-  auto at = [&](std::uint32_t x) {
-    const std::int32_t k = slot[hit_side(impl, tri, front, x)];
-    return k < 0 ? 0.0 : f[static_cast<std::size_t>(k)];
-  };
-  return (1.0 - static_cast<double>(u) - static_cast<double>(v)) * at(t[0]) + static_cast<double>(u) * at(t[1]) +
-         static_cast<double>(v) * at(t[2]);
+  const auto& k = face_slots[2 * static_cast<std::size_t>(hit_tri & ~kBackFace) + ((hit_tri & kBackFace) ? 1 : 0)];
+  auto at = [&](std::int32_t slot) { return slot < 0 ? 0.0 : f[static_cast<std::size_t>(slot)]; };
+  return (1.0 - static_cast<double>(u) - static_cast<double>(v)) * at(k[0]) + static_cast<double>(u) * at(k[1]) +
+         static_cast<double>(v) * at(k[2]);
 }
 
 }  // namespace
@@ -267,14 +264,52 @@ void direct_at_hits(const RayScene::Impl& impl, std::span<const Hit> hits, const
   for (std::size_t j = 0; j < L.index.size(); ++j) L.direct[L.index[j]] = L.weight[j] * L.vis[j];
 }
 
+// The row of each point (< points) in a transfer's traced gathers (−1: none; empty when there are none),
+// after checking that they fit this scene: InvalidArgument naming what does not.
+std::vector<std::int32_t> rows_of_points(const GatherHits& h, std::size_t points, const char* what, bool glazed,
+                                         std::size_t triangles, std::size_t sides) {
+  if (h.empty()) return {};
+  const std::size_t rows = h.point.size();
+  auto fail = [&](const std::string& why) {
+    throw InvalidArgument(std::string("SunBounceGather: the traced ") + what + " gathers (" + std::to_string(rows) +
+                          " rows, " + std::to_string(h.hits.size()) + " hits) " + why);
+  };
+  if (h.rays.size() != rows || h.offsets.size() != rows + 1 || h.offsets.front() != 0 || h.offsets.back() != h.hits.size())
+    fail("have rows, ray counts and offsets that do not match");
+  if (h.tau.size() != (glazed ? h.hits.size() : 0)) fail("do not have one τ per hit in a glazed scene, none otherwise");
+  if (!h.merged_side.empty() && (h.merged_offsets.size() != rows + 1 || h.merged_offsets.back() != h.merged_side.size() ||
+                                 h.merged_weight.size() != h.merged_side.size()))
+    fail("have merged rows that do not match");
+  std::vector<std::int32_t> row(points, -1);
+  for (std::size_t r = 0; r < rows; ++r) {
+    if (h.point[r] >= points || row[h.point[r]] >= 0 || h.rays[r] == 0 || h.offsets[r] > h.offsets[r + 1])
+      fail("have row " + std::to_string(r) + " (" + what + " " + std::to_string(h.point[r]) + ", " +
+           std::to_string(h.rays[r]) + " rays) that is not one of the " + std::to_string(points) + " once, with rays ≥ 1");
+    row[h.point[r]] = static_cast<std::int32_t>(r);
+  }
+  for (const StoredHit& x : h.hits)
+    if ((x.triangle & ~kBackFace) >= triangles)
+      fail("hit triangle " + std::to_string(x.triangle & ~kBackFace) + ", not one of the scene's " + std::to_string(triangles));
+  for (std::uint32_t x : h.merged_side)
+    if (x >= sides) fail("merge onto vertex side " + std::to_string(x) + ", not one of this scene's " + std::to_string(sides));
+  return row;
+}
+
 }  // namespace
 
 SunBounceGather::SunBounceGather(const RayScene& scene, std::span<const SamplePoint> points, int rays,
                                  std::uint64_t seed, int threads, int bounces, int vertex_rays,
-                                 double point_hit_memory_limit_bytes)
+                                 double point_hit_memory_limit_bytes, TracedGathers traced)
     : m_scene(&scene), m_rays(rays), m_vertex_rays(vertex_rays == 0 ? rays : vertex_rays), m_bounces(bounces) {
   require_in_range("sun-bounce rays per point", rays, 1, 1 << 20);
   require_in_range("sun-bounce rays per vertex", m_vertex_rays, 1, 1 << 20);
+  // The gathers a transfer traced on this scene: row of each vertex side and of each point, −1 where none.
+  const auto& g0 = scene.impl().geometry;
+  const bool glazed = scene.impl().glass != nullptr;
+  const std::vector<std::int32_t> shared_row =
+      rows_of_points(traced.sides, 2 * g0.positions.size(), "vertex side", glazed, g0.triangles.size(), 2 * g0.positions.size());
+  const std::vector<std::int32_t> sensor_row =
+      rows_of_points(traced.sensors, points.size(), "sensor", glazed, g0.triangles.size(), 2 * g0.positions.size());
   {
     // Vertex normals for the culling test (area-weighted face normals: the file's may point either way).
     const auto& g = scene.impl().geometry;
@@ -306,9 +341,11 @@ SunBounceGather::SunBounceGather(const RayScene& scene, std::span<const SamplePo
   require_in_range("sun bounces", bounces, 0, 64);
   const RayScene::Impl& impl = scene.impl();
   const double eps = scene.ray_epsilon_m();
-  std::vector<std::vector<SurfaceHit>> per_point(points.size());
   const bool glass = impl.glass != nullptr;
-  std::vector<std::vector<float>> per_point_tau(glass ? points.size() : 0);
+  m_points = points.size();
+  m_point_hits.resize(points.size());
+  m_point_tau.resize(glass ? points.size() : 0);
+  m_shared = std::move(traced.sides);
   const auto& g = impl.geometry;
   const std::size_t V = g.positions.size();
   VertexSupport support;  // the vertices' gathers start over their supports (ray_scene_impl.hpp)
@@ -320,11 +357,7 @@ SunBounceGather::SunBounceGather(const RayScene& scene, std::span<const SamplePo
   }
   tbb::task_arena arena(resolve_threads(threads));
   m_slot.assign(bounces >= 2 ? 2 * V : 0, -1);
-  if (bounces == 0) {
-    m_offsets.assign(points.size() + 1, 0);
-    m_vertex_offsets.assign(1, 0);
-    return;
-  }
+  if (bounces == 0) return;
   // The points' hits are stored while they fit the memory limit (at most 12 bytes per ray); beyond it each
   // frame traces the same rays again (same seeds: the same hits, the same numbers).
   m_store_point_hits = static_cast<double>(points.size()) * rays * sizeof(SurfaceHit) <= point_hit_memory_limit_bytes;
@@ -349,24 +382,42 @@ SunBounceGather::SunBounceGather(const RayScene& scene, std::span<const SamplePo
         marks[hit_side(impl, tri, (hit_tri & kBackFace) != 0, x)].store(1, std::memory_order_relaxed);
     }
   };
-  std::vector<std::vector<SurfaceHit>> per_side;
-  std::vector<std::vector<float>> per_side_tau;
+  std::vector<std::uint8_t> reused(points.size(), 0);
   arena.execute([&] {
     // The points' hits (stored, or traced once here only to find the sides they lead to).
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 4), [&](const tbb::blocked_range<std::size_t>& r) {
       std::vector<Vec3> dirs(static_cast<std::size_t>(rays));
       std::vector<RTCRayHit> hits;
       for (std::size_t p = r.begin(); p != r.end(); ++p) {
-        if (m_store_point_hits) per_point[p].reserve(static_cast<std::size_t>(rays));  // one allocation, not log₂(rays)
-        gather_hits(impl, m_point_origin[p], m_point_normal[p], rays, point_seed(seed, kStreamSunGather, p), dirs, hits,
+        int own = rays;  // rays traced here
+        if (m_store_point_hits) {
+          m_point_hits[p].reserve(static_cast<std::size_t>(rays));  // one allocation, not log₂(rays)
+          // The transfer's gather of this sensor, when it has at most `rays` rays: its hits, and rays − N more.
+          if (const std::int32_t q = sensor_row.empty() ? -1 : sensor_row[p];
+              q >= 0 && traced.sensors.rays[static_cast<std::size_t>(q)] <= static_cast<std::uint32_t>(rays)) {
+            const GatherHits& sh = traced.sensors;
+            const auto row = static_cast<std::size_t>(q);
+            own = rays - static_cast<int>(sh.rays[row]);
+            for (std::size_t i = sh.offsets[row]; i < sh.offsets[row + 1]; ++i) {
+              mark_hit(sh.hits[i].triangle);
+              m_point_hits[p].push_back(sh.hits[i]);
+              if (glass) m_point_tau[p].push_back(sh.tau[i]);
+            }
+            reused[p] = 1;
+          }
+        }
+        if (own == 0) continue;
+        gather_hits(impl, m_point_origin[p], m_point_normal[p], own, point_seed(seed, kStreamSunGather, p), dirs, hits,
                     [&](std::uint32_t tri, float u, float v, float tau) {
                       mark_hit(tri);
                       if (!m_store_point_hits) return;
-                      per_point[p].push_back(SurfaceHit{tri, u, v});
-                      if (glass) per_point_tau[p].push_back(tau);
+                      m_point_hits[p].push_back(SurfaceHit{tri, u, v});
+                      if (glass) m_point_tau[p].push_back(tau);
                     });
       }
     });
+    m_reused_points = static_cast<std::size_t>(std::count(reused.begin(), reused.end(), 1));
+    traced.sensors = GatherHits();
     for (int level = 0; bounces >= 2 && level < bounces - 1; ++level) {
       std::vector<std::uint32_t> frontier;
       for (std::size_t sd = 0; sd < marks.size(); ++sd)
@@ -376,83 +427,115 @@ SunBounceGather::SunBounceGather(const RayScene& scene, std::span<const SamplePo
           frontier.push_back(static_cast<std::uint32_t>(sd));
         }
       if (frontier.empty()) break;
-      const std::size_t first = per_side.size();
-      per_side.resize(first + frontier.size());
-      if (glass) per_side_tau.resize(first + frontier.size());
+      const std::size_t first = m_own_hits.size();
+      m_own_hits.resize(first + frontier.size());
+      if (glass) m_own_tau.resize(first + frontier.size());
       for (std::uint32_t sd : frontier) {
         const std::size_t v = sd % V;
         const bool back = sd >= V;
         // The back side's origin: the front's mirrored through the surface (the tangential step kept).
         m_vertex_normal.push_back(back ? -front_normal[v] : front_normal[v]);
         m_vertex_origin.push_back(back ? front_origin[v] - 2.0 * eps * front_normal[v] : front_origin[v]);
+        const std::int32_t row = shared_row.empty() ? -1 : shared_row[sd];
+        m_shared_row_of_slot.push_back(row);
+        m_inv_vertex_rays.push_back(row >= 0 ? 1.0 / m_shared.rays[static_cast<std::size_t>(row)] : 1.0 / m_vertex_rays);
+        if (row >= 0) ++m_reused_sides;
       }
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, frontier.size(), 16), [&](const tbb::blocked_range<std::size_t>& r) {
         std::vector<Vec3> dirs(static_cast<std::size_t>(m_vertex_rays));
         std::vector<RTCRayHit> hits;
         for (std::size_t i = r.begin(); i != r.end(); ++i) {
           const std::size_t k = first + i;
+          if (m_shared_row_of_slot[k] >= 0) {
+            // Traced by the transfer: its hits (kept in m_shared) and its ray count (the far-vertex falloff
+            // may have given it fewer).
+            for (const SurfaceHit& h : slot_hits(k)) mark_hit(h.triangle);
+            continue;
+          }
           gather_hits(impl, m_vertex_origin[k], m_vertex_normal[k], m_vertex_rays,
                       point_seed(seed, kStreamSunGather + 16, frontier[i]), dirs, hits,
                       [&](std::uint32_t tri, float u, float w, float tau) {
                         mark_hit(tri);
-                        per_side[k].push_back(SurfaceHit{tri, u, w});
-                        if (glass) per_side_tau[k].push_back(tau);
+                        m_own_hits[k].push_back(SurfaceHit{tri, u, w});
+                        if (glass) m_own_tau[k].push_back(tau);
                       },
                       &support, frontier[i] % V);
         }
       });
     }
   });
-  m_offsets.assign(points.size() + 1, 0);
-  for (std::size_t p = 0; p < points.size(); ++p) m_offsets[p + 1] = m_offsets[p] + per_point[p].size();
-  m_hits.reserve(m_offsets.back());
-  for (auto& v : per_point) m_hits.insert(m_hits.end(), v.begin(), v.end());
-  for (auto& v : per_point_tau) m_hit_tau.insert(m_hit_tau.end(), v.begin(), v.end());
-  m_vertex_offsets.assign(per_side.size() + 1, 0);
-  for (std::size_t v = 0; v < per_side.size(); ++v) m_vertex_offsets[v + 1] = m_vertex_offsets[v] + per_side[v].size();
-  m_vertex_hits.reserve(m_vertex_offsets.back());
-  for (auto& v : per_side) m_vertex_hits.insert(m_vertex_hits.end(), v.begin(), v.end());
-  for (auto& v : per_side_tau) m_vertex_hit_tau.insert(m_vertex_hit_tau.end(), v.begin(), v.end());
   if (bounces < 2) return;
+  // The slots of the vertex sides each face meets (hit_side per vertex, once per face), for the
+  // interpolations at hits.
+
+  m_face_slots.assign(2 * g.triangles.size(), {-1, -1, -1});
+  for (std::size_t t = 0; t < g.triangles.size(); ++t)
+    for (int back = 0; back < 2; ++back)
+      for (std::size_t j = 0; j < 3; ++j)
+        m_face_slots[2 * t + static_cast<std::size_t>(back)][j] =
+            m_slot[hit_side(impl, static_cast<std::uint32_t>(t), back == 0, g.triangles[t][j])];
   // The vertex passes' interpolations as sparse rows, built once: each frame runs bounces − 2 passes over
   // them. (The points keep the per-hit interpolation: one use per frame, and the same arithmetic whether
-  // their hits are stored or traced again.)
+  // their hits are stored or traced again.) The transfer's merged rows are not needed after.
   m_vertex_rows = vertex_rows();
+  std::vector<std::size_t>().swap(m_shared.merged_offsets);
+  std::vector<std::uint32_t>().swap(m_shared.merged_side);
+  std::vector<float>().swap(m_shared.merged_weight);
 }
 
 // The vertex sides' stored hits as sparse rows: for each hit, ρ τ_panes × its barycentrics on the three
 // vertex sides it meets (and τ_d τ_panes on the other face's sides for translucent triangles), merged per
-// side in side order (sums independent of slot numbering), with a dense accumulator per slot.
+// side in the order the row's hits first meet them (an order of the hits alone: sums independent of slot
+// numbering and thread count), with a dense accumulator per slot.
 SunBounceGather::SparseRows SunBounceGather::vertex_rows() const {
-  const RayScene::Impl& impl = m_scene->impl();
-  const auto& g = impl.geometry;
+  const auto& g = m_scene->impl().geometry;
   const bool translucent = !g.triangle_diffuse_transmittance.empty();
   SparseRows rows;
+  // At most 3 entries per hit (6 translucent): reserved, not touched, so the vectors never move.
+  std::size_t hits = 0;
+  for (std::size_t k = 0; k < m_side_of_slot.size(); ++k) hits += slot_hits(k).size();
+  const std::size_t upper = hits * (translucent ? 6 : 3);
+  rows.slot.reserve(upper);
+  rows.weight.reserve(upper);
+  rows.offsets.reserve(m_side_of_slot.size() + 1);
   std::vector<double> acc(m_side_of_slot.size(), 0.0);
   std::vector<std::uint32_t> touched;
-  auto add = [&](std::uint32_t face, const std::array<std::uint32_t, 3>& t, const double (&bary)[3], double w) {
+  auto add = [&](std::uint32_t face, const double (&bary)[3], double w) {
     if (w == 0.0) return;
-    const std::uint32_t tri = face & ~kBackFace;
+    const auto& k = m_face_slots[2 * static_cast<std::size_t>(face & ~kBackFace) + ((face & kBackFace) ? 1 : 0)];
     for (int j = 0; j < 3; ++j) {
-      const std::int32_t slot = m_slot[hit_side(impl, tri, (face & kBackFace) == 0, t[static_cast<std::size_t>(j)])];
+      const std::int32_t slot = k[static_cast<std::size_t>(j)];
       if (slot < 0 || bary[j] == 0.0) continue;
-      const auto k = static_cast<std::size_t>(slot);
-      if (acc[k] == 0.0) touched.push_back(static_cast<std::uint32_t>(slot));
-      acc[k] += w * bary[j];
+      const auto q = static_cast<std::size_t>(slot);
+      if (acc[q] == 0.0) touched.push_back(static_cast<std::uint32_t>(slot));
+      acc[q] += w * bary[j];
     }
   };
-  for (std::size_t r = 0; r + 1 < m_vertex_offsets.size(); ++r) {
-    for (std::size_t i = m_vertex_offsets[r]; i < m_vertex_offsets[r + 1]; ++i) {
-      const SurfaceHit& h = m_vertex_hits[i];
+  const bool merged = !m_shared.merged_side.empty();
+  for (std::size_t r = 0; r < m_side_of_slot.size(); ++r) {
+    if (const std::int32_t q = m_shared_row_of_slot[r]; q >= 0 && merged) {
+      // The transfer merged this side's hits already: its weights (× N: this row's weights have no 1/N).
+      const auto row = static_cast<std::size_t>(q);
+      const double n = m_shared.rays[row];
+      for (std::size_t i = m_shared.merged_offsets[row]; i < m_shared.merged_offsets[row + 1]; ++i)
+        if (const std::int32_t slot = m_slot[m_shared.merged_side[i]]; slot >= 0) {
+          rows.slot.push_back(static_cast<std::uint32_t>(slot));
+          rows.weight.push_back(n * static_cast<double>(m_shared.merged_weight[i]));
+        }
+      rows.offsets.push_back(rows.slot.size());
+      continue;
+    }
+    const std::span<const SurfaceHit> row = slot_hits(r);
+    const float* tau = slot_tau(r);
+    for (std::size_t i = 0; i < row.size(); ++i) {
+      const SurfaceHit& h = row[i];
       const std::uint32_t tri = h.triangle & ~kBackFace;
-      const double panes = m_vertex_hit_tau.empty() ? 1.0 : static_cast<double>(m_vertex_hit_tau[i]);
+      const double panes = tau ? static_cast<double>(tau[i]) : 1.0;
       const double bary[3] = {1.0 - static_cast<double>(h.u) - static_cast<double>(h.v), static_cast<double>(h.u),
                               static_cast<double>(h.v)};
-      add(h.triangle, g.triangles[tri], bary, g.triangle_reflectance[tri] * panes);
-      if (translucent) add(h.triangle ^ kBackFace, g.triangles[tri], bary, g.diffuse_transmittance(tri) * panes);
+      add(h.triangle, bary, g.triangle_reflectance[tri] * panes);
+      if (translucent) add(h.triangle ^ kBackFace, bary, g.diffuse_transmittance(tri) * panes);
     }
-    std::sort(touched.begin(), touched.end(),
-              [&](std::uint32_t x, std::uint32_t y) { return m_side_of_slot[x] < m_side_of_slot[y]; });
     for (std::uint32_t k : touched) {
       rows.slot.push_back(k);
       rows.weight.push_back(acc[k]);
@@ -462,6 +545,26 @@ SunBounceGather::SparseRows SunBounceGather::vertex_rows() const {
     touched.clear();
   }
   return rows;
+}
+
+std::span<const StoredHit> SunBounceGather::slot_hits(std::size_t k) const {
+  const std::int32_t row = m_shared_row_of_slot[k];
+  if (row < 0) return m_own_hits[k];
+  const auto q = static_cast<std::size_t>(row);
+  return {m_shared.hits.data() + m_shared.offsets[q], m_shared.offsets[q + 1] - m_shared.offsets[q]};
+}
+
+const float* SunBounceGather::slot_tau(std::size_t k) const {
+  if (m_scene->impl().glass == nullptr) return nullptr;
+  const std::int32_t row = m_shared_row_of_slot[k];
+  return row < 0 ? m_own_tau[k].data() : m_shared.tau.data() + m_shared.offsets[static_cast<std::size_t>(row)];
+}
+
+std::size_t SunBounceGather::stored_hits() const {
+  std::size_t n = 0;
+  for (const auto& h : m_point_hits) n += h.size();
+  for (std::size_t k = 0; k < m_side_of_slot.size(); ++k) n += slot_hits(k).size();
+  return n;
 }
 
 void SunBounceGather::evaluate(const Vec3& s, double E_vn_lx, double radius_rad, const SunSettings& settings,
@@ -477,18 +580,18 @@ void SunBounceGather::evaluate(const Vec3& s, double E_vn_lx, double radius_rad,
   const double cos_r = std::cos(radius_rad);
   const std::size_t nv = m_vertex_origin.size();
   std::vector<double> e_direct(nv, 0.0), e_ind(nv, 0.0), e_prev(nv, 0.0), e_next(nv, 0.0);
-  const double inv_n = 1.0 / m_rays, inv_nv = 1.0 / m_vertex_rays;
+  const double inv_n = 1.0 / m_rays;
   const auto& g = impl.geometry;
   const double eps = m_scene->ray_epsilon_m();
-  // ρ of a stored vertex hit k, times τ of the panes on the way to it; τ_d likewise (translucent hits,
-  // which pass on the light of their other side: the hit with its face flipped).
-  auto vertex_weight = [&](std::size_t k) {
-    const double rho = g.triangle_reflectance[m_vertex_hits[k].triangle & ~kBackFace];
-    return m_vertex_hit_tau.empty() ? rho : rho * static_cast<double>(m_vertex_hit_tau[k]);
+  // ρ of a stored vertex hit h, times τ of the panes on the way to it (tau: null without panes); τ_d
+  // likewise (translucent hits, which pass on the light of their other side: the hit with its face flipped).
+  auto vertex_weight = [&](const SurfaceHit& h, const float* tau, std::size_t k) {
+    const double rho = g.triangle_reflectance[h.triangle & ~kBackFace];
+    return tau ? rho * static_cast<double>(tau[k]) : rho;
   };
-  auto vertex_trans_weight = [&](std::size_t k) {
-    const double t = g.diffuse_transmittance(m_vertex_hits[k].triangle & ~kBackFace);
-    return m_vertex_hit_tau.empty() ? t : t * static_cast<double>(m_vertex_hit_tau[k]);
+  auto vertex_trans_weight = [&](const SurfaceHit& h, const float* tau, std::size_t k) {
+    const double t = g.diffuse_transmittance(h.triangle & ~kBackFace);
+    return tau ? t * static_cast<double>(tau[k]) : t;
   };
   const bool translucent = !g.triangle_diffuse_transmittance.empty();
   auto flipped = [](std::span<const SurfaceHit> hits, std::vector<SurfaceHit>& flip) {
@@ -556,28 +659,27 @@ void SunBounceGather::evaluate(const Vec3& s, double E_vn_lx, double radius_rad,
         std::uint64_t traced = 0;
         for (std::size_t v = r.begin(); v != r.end(); ++v) {
           double sum = 0.0;
-          const std::span<const SurfaceHit> hits(m_vertex_hits.data() + m_vertex_offsets[v],
-                                                 m_vertex_offsets[v + 1] - m_vertex_offsets[v]);
-          const std::size_t first = m_vertex_offsets[v];
+          const std::span<const SurfaceHit> hits = slot_hits(v);
+          const float* tau = slot_tau(v);
           if (translucent) flipped(hits, other);
           if (!settings.exact_vertex_hits) {
             sum = m_vertex_rows.dot(v, e_direct);
           } else {
             direct_at_hits(impl, hits, s, E_vn_lx, eps, b1, b2, cos_r, settings.disc_samples, may_be_lit, lit_hits, traced);
-            for (std::size_t k = 0; k < hits.size(); ++k) sum += vertex_weight(first + k) * lit_hits.direct[k];
+            for (std::size_t k = 0; k < hits.size(); ++k) sum += vertex_weight(hits[k], tau, k) * lit_hits.direct[k];
             if (translucent) {
               direct_at_hits(impl, std::span<const SurfaceHit>(other), s, E_vn_lx, eps, b1, b2, cos_r, settings.disc_samples,
                              may_be_lit_through, lit_through, traced);
-              for (std::size_t k = 0; k < hits.size(); ++k) sum += vertex_trans_weight(first + k) * lit_through.direct[k];
+              for (std::size_t k = 0; k < hits.size(); ++k) sum += vertex_trans_weight(hits[k], tau, k) * lit_through.direct[k];
             }
           }
-          e_prev[v] = sum * inv_nv;
+          e_prev[v] = sum * m_inv_vertex_rays[v];
           e_ind[v] = e_prev[v];
         }
       });
       for (int pass = 2; pass < m_bounces; ++pass) {
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 256), [&](const tbb::blocked_range<std::size_t>& r) {
-          for (std::size_t v = r.begin(); v != r.end(); ++v) e_next[v] = m_vertex_rows.dot(v, e_prev) * inv_nv;
+          for (std::size_t v = r.begin(); v != r.end(); ++v) e_next[v] = m_vertex_rows.dot(v, e_prev) * m_inv_vertex_rays[v];
         });
         for (std::size_t v = 0; v < nv; ++v) e_ind[v] += e_next[v];
         std::swap(e_prev, e_next);
@@ -595,8 +697,8 @@ void SunBounceGather::evaluate(const Vec3& s, double E_vn_lx, double radius_rad,
         std::span<const SurfaceHit> hits;
         const float* tau = nullptr;  // τ of the panes on the way to each hit, null without panes
         if (m_store_point_hits) {
-          hits = {m_hits.data() + m_offsets[p], m_offsets[p + 1] - m_offsets[p]};
-          if (!m_hit_tau.empty()) tau = m_hit_tau.data() + m_offsets[p];
+          hits = m_point_hits[p];
+          if (!m_point_tau.empty()) tau = m_point_tau[p].data();
         } else {
           retraced.clear();
           retraced_tau.clear();
@@ -620,10 +722,10 @@ void SunBounceGather::evaluate(const Vec3& s, double E_vn_lx, double radius_rad,
           const std::uint32_t tri = h.triangle & ~kBackFace;
           const double panes = tau ? static_cast<double>(tau[k]) : 1.0;
           const bool later = m_bounces >= 2;
-          const double e = (later ? interpolate(impl, e_ind, m_slot, h.triangle, h.u, h.v) : 0.0) + lit_hits.direct[k];
+          const double e = (later ? interpolate(e_ind, m_face_slots, h.triangle, h.u, h.v) : 0.0) + lit_hits.direct[k];
           sum += g.triangle_reflectance[tri] * panes * e;
           if (translucent && g.diffuse_transmittance(tri) > 0.0) {
-            const double e_other = (later ? interpolate(impl, e_ind, m_slot, h.triangle ^ kBackFace, h.u, h.v) : 0.0) +
+            const double e_other = (later ? interpolate(e_ind, m_face_slots, h.triangle ^ kBackFace, h.u, h.v) : 0.0) +
                                    lit_through.direct[k];
             sum += g.diffuse_transmittance(tri) * panes * e_other;
           }

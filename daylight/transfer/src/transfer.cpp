@@ -238,6 +238,15 @@ DirectionChoice choose_directions(const TransferSettings& s, std::uint64_t strea
   return {unit_double(splitmix64(hp ^ 1)), unit_double(splitmix64(hp ^ 2)), kTwoPi * unit_double(splitmix64(hp ^ 3)), -1};
 }
 
+// One point's gather as traced (TransferSettings::keep_gather_hits): its reflecting hits, τ of the panes
+// on the way to each (glazed scenes), its ray count N and its merged gather.
+struct SideHitList {
+  std::vector<StoredHit> hits;
+  std::vector<float> tau;
+  std::uint32_t rays = 0;
+  GatherList merged;  // its merged gather (vertex sides, not yet slots)
+};
+
 // What one pass over a point set computes.
 struct PassSpec {
   bool trace_hits = false;        // closest-hit rays (for a gather) instead of occlusion rays
@@ -255,6 +264,7 @@ struct PassSpec {
   double sensor_importance = 1.0;
   const std::vector<std::int32_t>* side_slot = nullptr;     // traced gathers: side → row of gather_source
   std::size_t gather_row_size = 0;  // values per row of gather_source and gather_out; 0 = row_size()
+  std::vector<SideHitList>* keep_hits = nullptr;  // per point: its gather's raw hits (keep_gather_hits)
 };
 
 // Importance of the vertex sides, summed in fixed point (units of 2⁻⁴⁸ ≈ 3.6·10⁻¹⁵; 0 = not met by any
@@ -756,7 +766,7 @@ class Tracer {
 
   // Merges the reflecting hits of a point into a gather list (the vertex sides of the hit triangles: the
   // side of each vertex the ray arrives at; a one-sided triangle's back face reflects nothing).
-  void merge_hits(Scratch& sc, const DirectionTable& t, std::size_t M, double invN) {
+  void merge_hits(Scratch& sc, const DirectionTable& t, std::size_t M, double invN, SideHitList* keep) {
     const auto& g = m_impl.geometry;
     const std::size_t V = g.positions.size();
     if (sc.merge_weight.size() < 2 * V) sc.merge_weight.assign(2 * V, 0.0);
@@ -775,6 +785,11 @@ class Tracer {
       const Vec3& fn = m_impl.face_normal[tri];
       const bool front = glm::dot(t.dirs[k], fn) < 0.0;
       if ((rho <= 0.0 && tau_d <= 0.0) || (!front && !g.is_two_sided(tri))) continue;  // black / one-sided back
+      if (keep) {
+        keep->hits.push_back({front ? static_cast<std::uint32_t>(tri) : static_cast<std::uint32_t>(tri) | StoredHit::kBackFace,
+                              h.u, h.v});
+        if (m_impl.glass) keep->tau.push_back(static_cast<float>(panes));
+      }
       const double u = static_cast<double>(h.u), v = static_cast<double>(h.v), w = 1.0 - u - v;
       const auto& vi = g.triangles[tri];
       // The side of vertex x the ray meets: its front when its normal is on the face side the ray arrives at.
@@ -818,6 +833,8 @@ class Tracer {
       return;
     }
     const bool open = !m_impl.anything_above(o, n);
+    SideHitList* keep = spec.keep_hits ? &(*spec.keep_hits)[p] : nullptr;
+    if (keep) *keep = {{}, {}, static_cast<std::uint32_t>(pts.point_rays.empty() ? pts.rays : pts.point_rays[p]), {}};
     if (open) {
       ++sc.open_points;
       if (spec.store_gathers) (*spec.store_gathers)[p].clear();
@@ -900,7 +917,12 @@ class Tracer {
         sc.tau.assign(N, 1.0);
         for (std::size_t j = 0; j < M; ++j) sc.tau[sc.ray_dir[j]] = m_impl.pane_transmittance(sc.hits[j].ray);
       }
-      merge_hits(sc, t, M, invN);
+      if (keep) keep->hits.reserve(M);
+      merge_hits(sc, t, M, invN, keep);
+      if (keep) {
+        keep->hits.shrink_to_fit();
+        keep->merged = sc.gather_list;
+      }
       if (spec.importance) {
         const double ip = spec.point_importance ? (*spec.point_importance)[p] : spec.sensor_importance;
         for (const GatherEntry& e : sc.gather_list)
@@ -1002,6 +1024,27 @@ class Tracer {
   std::mutex m_progress_mutex;
   tbb::enumerable_thread_specific<Scratch> m_scratch;
 };
+
+// Appends the kept gathers of points `point` to `out` (with their merged gathers when `merged`), freeing
+// each list as it is copied.
+void append_gathers(std::vector<SideHitList>& kept, const std::vector<std::uint32_t>& point, bool merged,
+                    GatherHits& out) {
+  for (std::size_t i = 0; i < kept.size(); ++i) {
+    out.point.push_back(point[i]);
+    out.rays.push_back(kept[i].rays);
+    out.hits.insert(out.hits.end(), kept[i].hits.begin(), kept[i].hits.end());
+    out.tau.insert(out.tau.end(), kept[i].tau.begin(), kept[i].tau.end());
+    out.offsets.push_back(out.hits.size());
+    if (merged) {
+      for (const GatherEntry& e : kept[i].merged) {
+        out.merged_side.push_back(e.vertex);
+        out.merged_weight.push_back(e.weight);
+      }
+      out.merged_offsets.push_back(out.merged_side.size());
+    }
+    kept[i] = SideHitList();
+  }
+}
 
 Points make_sensor_points(const RayScene& scene, std::span<const SamplePoint> sensors, const TransferSettings& s) {
   Points pts;
@@ -1403,7 +1446,12 @@ TransferResult compute_transfer(const RayScene& scene, std::span<const SamplePoi
         spec.direct_fine = s.sky_patches > 0;
         spec.store_gathers = &sensor_gathers;
       }
+      std::vector<SideHitList> kept(s.keep_gather_hits ? S : 0);
+      spec.keep_hits = kept.empty() ? nullptr : &kept;
       tracer.run(sp, spec, store_sensors ? &direct : nullptr, store_sensors ? &fine_rows : nullptr, nullptr);
+      std::vector<std::uint32_t> index(kept.size());
+      std::iota(index.begin(), index.end(), 0u);
+      append_gathers(kept, index, false, res.gathers.sensors);
     }
     others.clear();
     // The vertex output wants every side its vertices' gathers meet: no budget.
@@ -1440,14 +1488,17 @@ TransferResult compute_transfer(const RayScene& scene, std::span<const SamplePoi
       const Points vp = make_side_points(v_origin, v_normal, support, vertex_rays, s, frontier);
       std::vector<double> rows(frontier.size() * R, 0.0);
       std::vector<GatherList> lists(store ? frontier.size() : 0);
+      std::vector<SideHitList> kept(s.keep_gather_hits && bounces > 0 ? frontier.size() : 0);
       PassSpec spec;
       spec.trace_hits = bounces > 0;
       spec.direct_rows = true;
       spec.store_gathers = store ? &lists : nullptr;
+      spec.keep_hits = kept.empty() ? nullptr : &kept;
       // The last level's gathers lead beyond the bounces: no importance from them.
       spec.importance = bounces > 0 && level < bounces ? &importance : nullptr;
       spec.point_importance = &frontier_importance;
       tracer.run(vp, spec, nullptr, nullptr, &rows);
+      append_gathers(kept, frontier, true, res.gathers.sides);
       X.insert(X.end(), rows.begin(), rows.end());
       for (auto& g : lists) gathers.push_back(std::move(g));
     }

@@ -220,6 +220,47 @@ struct TransferSettings {
   /// as the whole and merges stay bit-identical. Costs the other sensors' gather rays (not stored). The
   /// span must outlive the call.
   std::span<const SamplePoint> activation_sensors;
+  /// Keep the gathers' hits as traced (TransferResult::gathers: every computed vertex side's and, from
+  /// the bounce pass, every sensor's), for a SunBounceGather on the same scene, which then traces only what
+  /// they lack. Costs 12 bytes per hit (16 in a glazed scene) and 8 per merged entry. bounces > 0 only.
+  bool keep_gather_hits = false;
+};
+
+/// A stored ray hit of a gather: the triangle (top bit kBackFace: the ray met its back face) and the
+/// hit's barycentrics (Embree's u, v: x = (1 − u − v) p₀ + u p₁ + v p₂). Position, face normal and
+/// reflectance follow from the triangle.
+struct StoredHit {
+  static constexpr std::uint32_t kBackFace = 0x80000000u;
+  std::uint32_t triangle;
+  float u, v;
+};
+
+/// Cosine-distributed gathers as a transfer traced them (TransferSettings::keep_gather_hits): for row r,
+/// its point point[r] (a vertex side: s < V the front of vertex s, s ≥ V the back of vertex s − V; or a
+/// sensor index), its ray count rays[r] (the estimator's N: rays that missed, or were skipped, count), and
+/// its reflecting hits hits[offsets[r] … offsets[r + 1]) — front faces, and back faces of two-sided
+/// triangles, with ρ > 0 or τ_d > 0 and τ of the panes on the way > 0 — with tau (same index; empty in a
+/// scene without panes) the transmittance of the panes on the way to each hit. Rows are in the order the
+/// points were computed. merged_* (vertex sides): each row's hits merged per vertex side they interpolate
+/// to (entries merged_offsets[r] … merged_offsets[r + 1]): merged_weight = Σ ρ τ_panes × barycentric / N
+/// over the row's hits on the faces that meet side merged_side (and τ_d τ_panes × barycentric / N on the
+/// other face's sides of translucent triangles), in the order the hits first meet the sides.
+struct GatherHits {
+  std::vector<std::uint32_t> point;
+  std::vector<std::uint32_t> rays;
+  std::vector<std::size_t> offsets{0};
+  std::vector<StoredHit> hits;
+  std::vector<float> tau;
+  std::vector<std::size_t> merged_offsets{0};
+  std::vector<std::uint32_t> merged_side;
+  std::vector<float> merged_weight;
+  bool empty() const { return point.empty(); }
+};
+
+/// The vertex sides' and the sensors' gathers of a transfer's bounce pass (keep_gather_hits).
+struct TracedGathers {
+  GatherHits sides;
+  GatherHits sensors;  ///< point = the sensor's index in the transfer's `sensors`
 };
 
 /// What was simulated and what it cost.
@@ -252,6 +293,7 @@ struct TransferResult {
   TransferField vertices;        ///< k-bounce vertex transfer (when vertex_output; else empty)
   PatchField sensors_direct_patches;          ///< direct sky light on sky patches (TransferSettings::sky_patches)
   PatchField sensors_interreflected_patches;  ///< interreflected (TransferSettings::bounce_sky_patches)
+  TracedGathers gathers;         ///< the bounce pass's gathers (TransferSettings::keep_gather_hits)
   TransferStats stats;
 };
 
@@ -305,11 +347,15 @@ struct SensorTransferSettings {
   double side_importance = 0.0;
   /// Pass 2: all the sensors of a sharded computation (TransferSettings::activation_sensors); empty = `sensors`.
   std::span<const SamplePoint> activation_sensors;
+  /// Pass 2: keep its gathers' hits (SensorTransfer::gathers, TransferSettings::keep_gather_hits) for a
+  /// SunBounceGather on `scene`.
+  bool keep_gather_hits = false;
 };
 
 struct SensorTransfer {
   std::unique_ptr<RayScene> scene;  ///< the (refined) scene: use it for sun_visibility and SunBounceGather
   SensorSkyTransfer sky;            ///< direct and interreflected parts, SH and (when asked) sky patches
+  TracedGathers gathers;            ///< pass 2's gathers (keep_gather_hits), on `scene`
   TransferField sensors;            ///< SH, direct + interreflected
   TransferField vertices;           ///< of scene->geometry() when vertex_output
   TransferStats direct_stats, bounce_stats;
@@ -358,9 +404,12 @@ void sun_visibility_by_group(const RayScene& scene, std::span<const SamplePoint>
 
 /// The sun's interreflected illuminance (method measured in references/transfer_accuracy.md).
 /// Precomputation: `rays` cosine-distributed rays per point and `vertex_rays` per mesh vertex find the
-/// surfaces they see (stored per hit: triangle, barycentrics, and for the points the hit position and face
-/// normal). The points' first bounce, with its sharp sun patches, needs many rays; the vertices' passes
-/// carry the smoother later bounces.
+/// surfaces they see (stored per hit: triangle and barycentrics). The points' first bounce, with its sharp
+/// sun patches, needs many rays; the vertices' passes carry the smoother later bounces. Given the gathers
+/// a transfer's bounce pass traced on the same scene (TracedGathers), it takes their hits instead of
+/// tracing its own (the vertex sides, and the first N of each point's `rays`): the same estimators from
+/// other random rays (the side-lit room under cie:7 with a 15° sun, 40 seeds: mean error 1.11 % with them,
+/// 1.12 % without), and the study's sun precomputation costs ~40 % of its former time.
 /// Per sun direction s (every frame), with E_d(x) = V_sun(x) E_vn max(n_x·s, 0) the direct sun:
 ///   1. once-reflected sun at the vertices E_1(v) = (1/N) Σ_hits ρ_h E_d(h) — a shadow ray per stored hit
 ///      (SunSettings::exact_vertex_hits, default) or E_d interpolated from the vertices' own visibility;
@@ -377,31 +426,38 @@ void sun_visibility_by_group(const RayScene& scene, std::span<const SamplePoint>
 /// (kPointHitMemoryLimitBytes; beyond, each frame traces them again). bounces = 0 gives 0.
 class SunBounceGather {
  public:
-  /// rays, vertex_rays in [1, 1 048 576]; vertex_rays = 0 means the same as rays.
+  /// rays, vertex_rays in [1, 1 048 576]; vertex_rays = 0 means the same as rays. traced: the gathers a
+  /// transfer's bounce pass traced on this same scene for these points (TransferSettings::keep_gather_hits;
+  /// may be empty). A vertex side found in traced.sides takes its hits and ray count instead of tracing
+  /// vertex_rays of its own; a point with a row in traced.sensors of N ≤ rays rays takes those hits and
+  /// traces rays − N more (while the points' hits are stored). The transfer traces the same kind of cosine
+  /// gather from the same origins (over the same vertex supports): the same estimators with other random
+  /// directions. InvalidArgument if its rows do not fit this scene and these points.
   SunBounceGather(const RayScene& scene, std::span<const SamplePoint> points, int rays, std::uint64_t seed = 7,
                   int threads = 0, int bounces = 8, int vertex_rays = 0,
-                  double point_hit_memory_limit_bytes = kPointHitMemoryLimitBytes);
+                  double point_hit_memory_limit_bytes = kPointHitMemoryLimitBytes, TracedGathers traced = {});
   /// The points' hits are stored up to this many bytes (else re-traced each frame, same results).
   static constexpr double kPointHitMemoryLimitBytes = 256.0 * 1024 * 1024;
   bool stores_point_hits() const { return m_store_point_hits; }
-  std::size_t points() const { return m_offsets.empty() ? 0 : m_offsets.size() - 1; }
-  std::size_t stored_hits() const { return m_hits.size() + m_vertex_hits.size(); }
+  std::size_t points() const { return m_points; }
+  std::size_t stored_hits() const;  ///< the points' (when stored) and the vertex sides' hits
+  std::size_t vertex_sides() const { return m_side_of_slot.size(); }  ///< computed vertex sides
+  std::size_t reused_sides() const { return m_reused_sides; }         ///< of them, taken from traced.sides
+  std::size_t reused_points() const { return m_reused_points; }       ///< points that took traced.sensors
   int bounces() const { return m_bounces; }
   /// E_sun,ir [lx] per point for a sun of direct normal illuminance E_vn [lx].
   void evaluate(const Vec3& unit_sun_direction, double E_vn_lx, double sun_angular_radius_rad,
                 const SunSettings& settings, std::span<double> out_lx) const;
 
  private:
-  struct SurfaceHit {  // position, face normal and reflectance follow from the triangle
-    std::uint32_t triangle;  // top bit: the hit is on its back face
-    float u, v;
-  };
+  using SurfaceHit = StoredHit;
   const RayScene* m_scene;
   int m_rays;
   int m_vertex_rays;
   int m_bounces;
-  std::vector<std::size_t> m_offsets;
-  std::vector<SurfaceHit> m_hits;
+  std::size_t m_points = 0;
+  std::vector<std::vector<SurfaceHit>> m_point_hits;  // per point (when stored)
+  std::vector<std::vector<float>> m_point_tau;        // τ of the panes on the way to each hit (glazed scenes)
   bool m_store_point_hits = true;
   std::uint64_t m_seed = 0;
   std::vector<Vec3> m_point_origin, m_point_normal;
@@ -409,10 +465,18 @@ class SunBounceGather {
   // of vertex s, s ≥ V back of vertex s − V) → slot, −1 where not computed.
   std::vector<Vec3> m_vertex_origin, m_vertex_normal;
   std::vector<std::int32_t> m_slot;
+  std::vector<std::array<std::int32_t, 3>> m_face_slots;  // per face (2 t + back): its vertices' side slots
   std::vector<std::uint32_t> m_side_of_slot;
-  std::vector<std::size_t> m_vertex_offsets;
-  std::vector<SurfaceHit> m_vertex_hits;
-  std::vector<float> m_hit_tau, m_vertex_hit_tau;  // τ of the panes on the way to each hit (glazed scenes only)
+  // A slot's hits: the transfer's row m_shared_row_of_slot[k] of m_shared (traced.sides taken in), or,
+  // where that is −1, m_own_hits[k] traced here (τ likewise: m_shared.tau, m_own_tau; glazed scenes only).
+  GatherHits m_shared;
+  std::vector<std::int32_t> m_shared_row_of_slot;
+  std::vector<std::vector<SurfaceHit>> m_own_hits;
+  std::vector<std::vector<float>> m_own_tau;
+  std::span<const SurfaceHit> slot_hits(std::size_t k) const;
+  const float* slot_tau(std::size_t k) const;  // null without panes
+  std::vector<double> m_inv_vertex_rays;  // per slot: 1/N of its gather
+  std::size_t m_reused_sides = 0, m_reused_points = 0;
   // The barycentric interpolations of a row's stored hits, merged per vertex side (in side order, so that
   // sums do not depend on slot numbering): row r's value for per-slot f is Σ weight[i] f[slot[i]].
   struct SparseRows {
