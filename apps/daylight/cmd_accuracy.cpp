@@ -431,6 +431,44 @@ void sunny_room_section(std::ostream& md, const Options& o) {
         "mean signed relative error; CPU of the whole study (transfer, sun, evaluation), one run.\n\n"
         "| sky | sun alt / az [°] | setting | mean abs. rel. error [%] | bias [%] | worst [%] | reference SE [%] | CPU [s] |\n"
         "|---|---|---|---|---|---|---|---|\n";
+  // One study of the room against a reference: mean abs. and signed relative error, worst, CPU.
+  struct Score {
+    double mean = 0.0, bias = 0.0, worst = 0.0, cpu = 0.0;
+  };
+  auto study = [&](const std::string& sky, double alt, double az, const apps::StudySettings& settings,
+                   const std::vector<double>* ref) {
+    dl::StudyInput in;
+    in.geometry = mesh.geometry();
+    in.points = apps::sample_points(sensors);
+    apps::SkyOptions so;
+    so.sky = sky;
+    in.sky = so.spec();
+    in.sun_angles = {{dl::deg_to_rad(alt), dl::deg_to_rad(az)}};
+    in.settings = settings;
+    in.settings.threads = o.threads;
+    const double t0 = cpu_now_s();
+    const auto r = dl::run_study(in);
+    Score sc;
+    sc.cpu = cpu_now_s() - t0;
+    if (!ref) return sc;
+    const auto& parts = r.times.front().parts;
+    for (std::size_t i = 0; i < parts.size(); ++i) {
+      const double d = (parts[i].total_lx() - (*ref)[i]) / (*ref)[i];
+      sc.mean += std::abs(d);
+      sc.bias += d;
+      sc.worst = std::max(sc.worst, std::abs(d));
+    }
+    sc.mean /= static_cast<double>(parts.size());
+    sc.bias /= static_cast<double>(parts.size());
+    return sc;
+  };
+  const int seeds = o.quick ? 2 : 8;
+  std::ostringstream spread;  // the default's error over seeds (its expectation, not one draw)
+  spread << "The default settings' error is one draw of their random rays. Over seeds 1–" << seeds
+         << " (`--seed`) of the same study: the mean abs. rel. error's mean, spread and largest, and the spread of "
+            "the bias.\n\n| sky | sun alt / az [°] | mean abs. rel. error: mean over seeds [%] | sd [%] | max [%] | "
+            "bias sd [%] |\n|---|---|---|---|---|---|\n";
+  std::vector<double> sunny_cpu;
   std::size_t done = 0;
   for (const auto& c : cases) {
     std::string sky_file = c.sky;
@@ -450,35 +488,51 @@ void sunny_room_section(std::ostream& md, const Options& o) {
     for (std::size_t i = 0; i < ref.df_pct.size(); ++i) se += ref.se_pct[i] / ref.df_pct[i];
     se /= static_cast<double>(ref.df_pct.size());
     for (const auto& cf : configs) {
-      dl::StudyInput in;
-      in.geometry = mesh.geometry();
-      in.points = apps::sample_points(sensors);
-      apps::SkyOptions so;
-      so.sky = c.sky;
-      in.sky = so.spec();
-      in.sun_angles = {{dl::deg_to_rad(c.altitude_deg), dl::deg_to_rad(c.azimuth_deg)}};
-      in.settings = cf.settings;
-      in.settings.threads = o.threads;
-      const double t0 = cpu_now_s();
-      const auto r = dl::run_study(in);
-      const double cpu = cpu_now_s() - t0;
-      double sum = 0.0, bias = 0.0, worst = 0.0;
-      const auto& parts = r.times.front().parts;
-      for (std::size_t i = 0; i < parts.size(); ++i) {
-        const double d = (parts[i].total_lx() - ref.df_pct[i]) / ref.df_pct[i];
-        sum += std::abs(d);
-        bias += d;
-        worst = std::max(worst, std::abs(d));
-      }
-      const double n = static_cast<double>(parts.size());
+      const Score sc = study(c.sky, c.altitude_deg, c.azimuth_deg, cf.settings, &ref.df_pct);
+      if (&cf == &configs.front()) sunny_cpu.push_back(sc.cpu);
       md << "| " << c.sky << " | " << fmt(c.altitude_deg, "%.0f") << " / " << fmt(c.azimuth_deg, "%.0f") << " | "
-         << cf.label << " | " << fmt(100 * sum / n, "%.2f") << " | " << fmt(100 * bias / n, "%+.2f") << " | "
-         << fmt(100 * worst, "%.2f") << " | " << fmt(100 * se, "%.2f") << " | " << fmt(cpu, "%.2f") << " |\n";
+         << cf.label << " | " << fmt(100 * sc.mean, "%.2f") << " | " << fmt(100 * sc.bias, "%+.2f") << " | "
+         << fmt(100 * sc.worst, "%.2f") << " | " << fmt(100 * se, "%.2f") << " | " << fmt(sc.cpu, "%.2f") << " |\n";
     }
+    std::vector<double> mean, bias;
+    for (int seed = 1; seed <= seeds; ++seed) {
+      apps::StudySettings st;
+      st.seed = static_cast<std::uint64_t>(seed);
+      const Score sc = study(c.sky, c.altitude_deg, c.azimuth_deg, st, &ref.df_pct);
+      mean.push_back(sc.mean);
+      bias.push_back(sc.bias);
+    }
+    auto average = [](const std::vector<double>& v) {
+      double m = 0.0;
+      for (double x : v) m += x;
+      return m / static_cast<double>(v.size());
+    };
+    auto sd = [&](const std::vector<double>& v) {
+      const double m = average(v);
+      double q = 0.0;
+      for (double x : v) q += (x - m) * (x - m);
+      return std::sqrt(q / static_cast<double>(v.size() - 1));
+    };
+    spread << "| " << c.sky << " | " << fmt(c.altitude_deg, "%.0f") << " / " << fmt(c.azimuth_deg, "%.0f") << " | "
+           << fmt(100 * average(mean), "%.2f") << " | " << fmt(100 * sd(mean), "%.2f") << " | "
+           << fmt(100 * *std::max_element(mean.begin(), mean.end()), "%.2f") << " | " << fmt(100 * sd(bias), "%.2f")
+           << " |\n";
     ++done;
   }
   if (done == 0) throw std::runtime_error("no reference file of the sunny side-lit room in " + refs.string());
-  md << "\n";
+  md << "\n" << spread.str() << "\n";
+  // The cost of a sun against the band-limited overcast study of the same room (the SH path, no sun).
+  std::vector<double> overcast_cpu;
+  for (int k = 0; k < 3; ++k) overcast_cpu.push_back(study("cie-overcast", 35.0, 180.0, {}, nullptr).cpu);
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
+  const double ov = median(overcast_cpu), sunny = median(sunny_cpu);
+  md << "CPU of the default study in this run: the sunny cases above, median " << fmt(sunny, "%.2f")
+     << " s; the same study under the CIE overcast sky (SH, no sun), median of 3, " << fmt(ov, "%.2f")
+     << " s. (Issue 9's 1.5 × is against the overcast study of the build it was filed on, measured "
+        "against that binary: README.)\n\n";
 }
 
 int run(const Options& o) {

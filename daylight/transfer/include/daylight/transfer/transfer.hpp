@@ -409,7 +409,8 @@ void sun_visibility_by_group(const RayScene& scene, std::span<const SamplePoint>
 /// a transfer's bounce pass traced on the same scene (TracedGathers), it takes their hits instead of
 /// tracing its own (the vertex sides, and the first N of each point's `rays`): the same estimators from
 /// other random rays (the side-lit room under cie:7 with a 15° sun, 40 seeds: mean error 1.11 % with them,
-/// 1.12 % without), and the study's sun precomputation costs ~40 % of its former time.
+/// 1.12 % without). In the example study the sun's part then takes 0.08 s of CPU instead of 0.27 s, and
+/// the transfer 0.02 s more for keeping the hits.
 /// Per sun direction s (every frame), with E_d(x) = V_sun(x) E_vn max(n_x·s, 0) the direct sun:
 ///   1. once-reflected sun at the vertices E_1(v) = (1/N) Σ_hits ρ_h E_d(h) — a shadow ray per stored hit
 ///      (SunSettings::exact_vertex_hits, default) or E_d interpolated from the vertices' own visibility;
