@@ -314,6 +314,53 @@ void room(bool quick) {
                 row.bounces, row.edge, scene.geometry().positions.size(), row.rays, mean, 100 * err_all, 100 * bias,
                 100 * bias_fast, pre, frame, frame_fast);
   }
+  {
+    // The study's path: the bounce pass keeps its gathers (keep_gather_hits) and the sun gather takes them
+    // (here every vertex side and all of each point's rays: the transfer's sensor gathers have 256 too).
+    dl::SensorTransferSettings s;
+    s.direct_rays = 256;
+    s.bounce_rays = 256;
+    s.sensor_bounce_rays = 256;
+    s.bounces = 8;
+    s.max_edge_m = 0.5;
+    Timer ta;
+    (void)dl::compute_sensor_transfer(geom, pts, s);
+    const double plain_cpu = ta.cpu();
+    s.keep_gather_hits = true;
+    Timer tb;
+    auto kept = dl::compute_sensor_transfer(geom, pts, s);
+    const double kept_cpu = tb.cpu();
+    const std::size_t vertices = kept.scene->geometry().positions.size();
+    Timer t;
+    const dl::SunBounceGather gather(*kept.scene, pts, 256, 7, 0, 8, 256, dl::SunBounceGather::kPointHitMemoryLimitBytes,
+                                     std::move(kept.gathers));
+    const double pre = t.wall(), pre_cpu = t.cpu();
+    std::vector<double> e(pts.size());
+    Timer tf;
+    gather.evaluate(sun, 80000.0, 0.00465, {}, e);
+    const double frame = tf.wall();
+    std::vector<double> e_interp(pts.size());
+    dl::SunSettings fast;
+    fast.exact_vertex_hits = false;
+    Timer tf2;
+    gather.evaluate(sun, 80000.0, 0.00465, fast, e_interp);
+    const double frame_fast = tf2.wall();
+    double mean = 0.0, err_all = 0.0, bias = 0.0, bias_fast = 0.0;
+    for (std::size_t p = 0; p < pts.size(); ++p) {
+      mean += e[p] / pts.size();
+      const double d = (e[p] - sref.parts[p].interreflected_lx) / sref.parts[p].interreflected_lx;
+      err_all += std::abs(d) / pts.size();
+      bias += d / pts.size();
+      bias_fast += (e_interp[p] - sref.parts[p].interreflected_lx) / sref.parts[p].interreflected_lx / pts.size();
+    }
+    std::printf("| gather from the transfer's gathers, 8 bounce(s), max edge 0.50 m (%zu vertices; %zu of %zu sides and %zu of "
+                "%zu points reused) | 256 | %.0f | %.1f | %+.1f | %+.1f | %.3f | %.4f | %.4f |\n",
+                vertices, gather.reused_sides(), gather.vertex_sides(), gather.reused_points(), pts.size(), mean,
+                100 * err_all, 100 * bias, 100 * bias_fast, pre, frame, frame_fast);
+    std::printf("\nThe last row takes the hits the bounce pass traced (dl::TracedGathers): its precomputation is %.3f s "
+                "CPU, and the transfer that keeps them %.3f s CPU instead of %.3f s.\n",
+                pre_cpu, kept_cpu, plain_cpu);
+  }
   std::vector<double> vis(pts.size());
   dl::sun_visibility(ref_scene, pts, sun, 0.00465, {}, vis);
   double err_direct = 0.0;
