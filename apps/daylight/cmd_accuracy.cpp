@@ -487,15 +487,19 @@ void sunny_room_section(std::ostream& md, const Options& o) {
     double se = 0.0;
     for (std::size_t i = 0; i < ref.df_pct.size(); ++i) se += ref.se_pct[i] / ref.df_pct[i];
     se /= static_cast<double>(ref.df_pct.size());
+    std::vector<double> mean, bias;  // over seeds; seed 1 is the default row's
     for (const auto& cf : configs) {
       const Score sc = study(c.sky, c.altitude_deg, c.azimuth_deg, cf.settings, &ref.df_pct);
-      if (&cf == &configs.front()) sunny_cpu.push_back(sc.cpu);
+      if (&cf == &configs.front()) {
+        sunny_cpu.push_back(sc.cpu);
+        mean.push_back(sc.mean);
+        bias.push_back(sc.bias);
+      }
       md << "| " << c.sky << " | " << fmt(c.altitude_deg, "%.0f") << " / " << fmt(c.azimuth_deg, "%.0f") << " | "
          << cf.label << " | " << fmt(100 * sc.mean, "%.2f") << " | " << fmt(100 * sc.bias, "%+.2f") << " | "
          << fmt(100 * sc.worst, "%.2f") << " | " << fmt(100 * se, "%.2f") << " | " << fmt(sc.cpu, "%.2f") << " |\n";
     }
-    std::vector<double> mean, bias;
-    for (int seed = 1; seed <= seeds; ++seed) {
+    for (int seed = 2; seed <= seeds; ++seed) {
       apps::StudySettings st;
       st.seed = static_cast<std::uint64_t>(seed);
       const Score sc = study(c.sky, c.altitude_deg, c.azimuth_deg, st, &ref.df_pct);

@@ -236,11 +236,11 @@ int run(Options o) {
     ts.focus_lo = glm::min(ts.focus_lo, s.position);
     ts.focus_hi = glm::max(ts.focus_hi, s.position);
   }
-  // The sun's interreflection reuses the bounce pass's gathers when this run computes the transfer.
-  // (A transfer read from a file has none: the sun gather traces its own, the same estimator with other
-  // rays, so its interreflected sun light differs from a fresh run's within that part's noise.)
+  // The sun's interreflection reuses the bounce pass's gathers when no transfer file is involved. With
+  // --out the sun gather traces its own rays whether the file is written now or read back (a file does not
+  // hold the gathers), so that a cached run gives the same numbers as the run that wrote it.
   dl::TracedGathers gathers;
-  ts.keep_gather_hits = illuminance && sky && sky->has_sun() && settings.bounces > 0;
+  ts.keep_gather_hits = illuminance && o.out.empty() && sky && sky->has_sun() && settings.bounces > 0;
   if (!have) {
     // The study's two-pass transfer: the direct light (SH rays, or the sky-patch quadrature), then the
     // interreflection on the refined mesh (dl::compute_sensor_transfer).

@@ -277,13 +277,14 @@ TEST(TransferAnalytic, SunInterreflectionRetracedBeyondTheMemoryLimitIsIdentical
 TEST(TransferAnalytic, SunInterreflectionFromTheTransfersGathersAgainstBruteForce) {
   // The study's path: the bounce pass keeps its gathers (keep_gather_hits) and the sun gather takes them
   // instead of tracing its own vertex sides and half of its point rays. The same open box and sun as above,
-  // against the path tracer with the same tolerance.
+  // against the path tracer with the same tolerance. The transfer's 128 rays per side differ from the
+  // gather's own 512 (each row keeps its own N), its 256 per sensor are half of the gather's 512.
   dl::SceneGeometry g;
   add_open_box_inward(g, 2, 2, 1.5, 0.6);
   std::vector<dl::SamplePoint> pts{{{1, 1, 1.0}, {0, 0, -1}}, {{0.2, 1, 0.5}, {1, 0, 0}}, {{1.5, 0.5, 0.2}, {0, 0, 1}}};
   dl::SensorTransferSettings s;
   s.direct_rays = 256;
-  s.bounce_rays = 256;
+  s.bounce_rays = 128;
   s.sensor_bounce_rays = 256;
   s.bounces = 8;
   s.max_edge_m = 0.25;
@@ -306,16 +307,23 @@ TEST(TransferAnalytic, SunInterreflectionFromTheTransfersGathersAgainstBruteForc
   unmerged.sides.merged_offsets = {0};
   unmerged.sides.merged_side.clear();
   unmerged.sides.merged_weight.clear();
-  const dl::SunBounceGather gather(*t.scene, pts, 512, 7, 0, 8, 256, dl::SunBounceGather::kPointHitMemoryLimitBytes,
-                                   std::move(t.gathers));
-  const dl::SunBounceGather own_rows(*t.scene, pts, 512, 7, 0, 8, 256, dl::SunBounceGather::kPointHitMemoryLimitBytes,
-                                     std::move(unmerged));
+  const dl::TracedGathers copy = t.gathers;
+  constexpr double kStoreAll = dl::SunBounceGather::kPointHitMemoryLimitBytes;
+  const dl::SunBounceGather gather(*t.scene, pts, 512, 7, 0, 8, 512, kStoreAll, std::move(t.gathers));
+  const dl::SunBounceGather own_rows(*t.scene, pts, 512, 7, 0, 8, 512, kStoreAll, std::move(unmerged));
+  const dl::SunBounceGather one_thread(*t.scene, pts, 512, 7, 1, 8, 512, kStoreAll, copy);
+  const dl::SunBounceGather retraced(*t.scene, pts, 512, 7, 0, 8, 512, /*point_hit_memory_limit_bytes=*/1.0, copy);
   EXPECT_EQ(gather.reused_sides(), gather.vertex_sides());
   EXPECT_GT(gather.vertex_sides(), 0u);
   EXPECT_EQ(gather.reused_points(), pts.size());
-  std::vector<double> ir(pts.size()), ir_own_rows(pts.size());
+  EXPECT_FALSE(retraced.stores_point_hits());
+  std::vector<double> ir(pts.size()), ir_own_rows(pts.size()), ir_one(pts.size()), ir_retraced(pts.size());
   gather.evaluate(sun, E_vn, 0.00465, {}, ir);
   own_rows.evaluate(sun, E_vn, 0.00465, {}, ir_own_rows);
+  one_thread.evaluate(sun, E_vn, 0.00465, {}, ir_one);
+  retraced.evaluate(sun, E_vn, 0.00465, {}, ir_retraced);
+  EXPECT_EQ(ir_one, ir);       // thread-independent
+  EXPECT_EQ(ir_retraced, ir);  // the transfer's hits kept, the own rays traced again: the same numbers
   dl::ReferenceSky sky;
   sky.sky_luminance_cd_m2 = [](const Vec3&) { return 0.0; };
   sky.has_sun = true;
@@ -332,7 +340,7 @@ TEST(TransferAnalytic, SunInterreflectionFromTheTransfersGathersAgainstBruteForc
   }
 }
 
-TEST(TransferAnalytic, SunGatherRefusesTracedGathersOfAnotherScene) {
+TEST(TransferAnalytic, SunGatherRefusesMalformedTracedGathers) {
   dl::SceneGeometry g;
   add_open_box_inward(g, 2, 2, 1.5, 0.6);
   const std::vector<dl::SamplePoint> pts{{{1, 1, 1.0}, {0, 0, -1}}};
@@ -367,6 +375,13 @@ TEST(TransferAnalytic, SunGatherRefusesTracedGathersOfAnotherScene) {
   bad = t.gathers;
   bad.sides.rays[0] = 0;
   expect_refused(bad, "rays ≥ 1");
+  bad = t.gathers;
+  ASSERT_GE(bad.sides.merged_offsets.size(), 3u);
+  bad.sides.merged_offsets[1] = bad.sides.merged_side.size() + 100;  // decreasing after it
+  expect_refused(bad, "decreasing offsets");
+  bad = t.gathers;
+  bad.sides.merged_side.front() = 1u << 30;
+  expect_refused(bad, "merge onto vertex side");
 }
 
 TEST(TransferAnalytic, ConvergenceIsAtLeastInverseSquareRoot) {

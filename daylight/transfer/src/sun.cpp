@@ -163,8 +163,8 @@ void sun_visibility_by_group(const RayScene& scene, std::span<const SamplePoint>
 namespace {
 
 // Cosine-distributed rays from (o, n) with the per-point seed; calls on_hit(triangle, u, v, τ) for every
-// front-face hit of a triangle with ρ > 0 (τ: of the panes on the way, 1 without; hits behind panes of
-// τ = 0 are dropped).
+// reflecting hit: front faces, and back faces of two-sided triangles (triangle | kBackFace), with ρ > 0 or
+// τ_d > 0 (τ: of the panes on the way, 1 without; hits behind panes of τ = 0 are dropped).
 // With `support` (a mesh vertex v of it), ray k starts at its own point of the vertex's support
 // (support_origin, ray_scene_impl.hpp) instead of at o.
 template <class F>
@@ -277,12 +277,15 @@ std::vector<std::int32_t> rows_of_points(const GatherHits& h, std::size_t points
   if (h.rays.size() != rows || h.offsets.size() != rows + 1 || h.offsets.front() != 0 || h.offsets.back() != h.hits.size())
     fail("have rows, ray counts and offsets that do not match");
   if (h.tau.size() != (glazed ? h.hits.size() : 0)) fail("do not have one τ per hit in a glazed scene, none otherwise");
-  if (!h.merged_side.empty() && (h.merged_offsets.size() != rows + 1 || h.merged_offsets.back() != h.merged_side.size() ||
-                                 h.merged_weight.size() != h.merged_side.size()))
+  const bool merged = !h.merged_side.empty();
+  if (merged && (h.merged_offsets.size() != rows + 1 || h.merged_offsets.front() != 0 ||
+                 h.merged_offsets.back() != h.merged_side.size() || h.merged_weight.size() != h.merged_side.size()))
     fail("have merged rows that do not match");
   std::vector<std::int32_t> row(points, -1);
   for (std::size_t r = 0; r < rows; ++r) {
-    if (h.point[r] >= points || row[h.point[r]] >= 0 || h.rays[r] == 0 || h.offsets[r] > h.offsets[r + 1])
+    if (h.offsets[r] > h.offsets[r + 1] || (merged && h.merged_offsets[r] > h.merged_offsets[r + 1]))
+      fail("have row " + std::to_string(r) + " with decreasing offsets");
+    if (h.point[r] >= points || row[h.point[r]] >= 0 || h.rays[r] == 0)
       fail("have row " + std::to_string(r) + " (" + what + " " + std::to_string(h.point[r]) + ", " +
            std::to_string(h.rays[r]) + " rays) that is not one of the " + std::to_string(points) + " once, with rays ≥ 1");
     row[h.point[r]] = static_cast<std::int32_t>(r);
@@ -345,6 +348,7 @@ SunBounceGather::SunBounceGather(const RayScene& scene, std::span<const SamplePo
   m_points = points.size();
   m_point_hits.resize(points.size());
   m_point_tau.resize(glass ? points.size() : 0);
+  m_point_own_rays.assign(points.size(), rays);
   m_shared = std::move(traced.sides);
   const auto& g = impl.geometry;
   const std::size_t V = g.positions.size();
@@ -389,23 +393,22 @@ SunBounceGather::SunBounceGather(const RayScene& scene, std::span<const SamplePo
       std::vector<Vec3> dirs(static_cast<std::size_t>(rays));
       std::vector<RTCRayHit> hits;
       for (std::size_t p = r.begin(); p != r.end(); ++p) {
-        int own = rays;  // rays traced here
-        if (m_store_point_hits) {
-          m_point_hits[p].reserve(static_cast<std::size_t>(rays));  // one allocation, not log₂(rays)
-          // The transfer's gather of this sensor, when it has at most `rays` rays: its hits, and rays − N more.
-          if (const std::int32_t q = sensor_row.empty() ? -1 : sensor_row[p];
-              q >= 0 && traced.sensors.rays[static_cast<std::size_t>(q)] <= static_cast<std::uint32_t>(rays)) {
-            const GatherHits& sh = traced.sensors;
-            const auto row = static_cast<std::size_t>(q);
-            own = rays - static_cast<int>(sh.rays[row]);
-            for (std::size_t i = sh.offsets[row]; i < sh.offsets[row + 1]; ++i) {
-              mark_hit(sh.hits[i].triangle);
-              m_point_hits[p].push_back(sh.hits[i]);
-              if (glass) m_point_tau[p].push_back(sh.tau[i]);
-            }
-            reused[p] = 1;
+        if (m_store_point_hits) m_point_hits[p].reserve(static_cast<std::size_t>(rays));  // one allocation, not log₂(rays)
+        // The transfer's gather of this sensor, when it has at most `rays` rays: its hits (kept whether or not
+        // the rest is stored, so that both modes give the same numbers), and rays − N more of its own.
+        if (const std::int32_t q = sensor_row.empty() ? -1 : sensor_row[p];
+            q >= 0 && traced.sensors.rays[static_cast<std::size_t>(q)] <= static_cast<std::uint32_t>(rays)) {
+          const GatherHits& sh = traced.sensors;
+          const auto row = static_cast<std::size_t>(q);
+          m_point_own_rays[p] = rays - static_cast<int>(sh.rays[row]);
+          for (std::size_t i = sh.offsets[row]; i < sh.offsets[row + 1]; ++i) {
+            mark_hit(sh.hits[i].triangle);
+            m_point_hits[p].push_back(sh.hits[i]);
+            if (glass) m_point_tau[p].push_back(sh.tau[i]);
           }
+          reused[p] = 1;
         }
+        const int own = m_point_own_rays[p];
         if (own == 0) continue;
         gather_hits(impl, m_point_origin[p], m_point_normal[p], own, point_seed(seed, kStreamSunGather, p), dirs, hits,
                     [&](std::uint32_t tri, float u, float v, float tau) {
@@ -464,10 +467,13 @@ SunBounceGather::SunBounceGather(const RayScene& scene, std::span<const SamplePo
       });
     }
   });
-  if (bounces < 2) return;
+  if (bounces < 2) {
+    m_shared = GatherHits();  // no vertex sides
+    return;
+  }
+  compact_shared();
   // The slots of the vertex sides each face meets (hit_side per vertex, once per face), for the
   // interpolations at hits.
-
   m_face_slots.assign(2 * g.triangles.size(), {-1, -1, -1});
   for (std::size_t t = 0; t < g.triangles.size(); ++t)
     for (int back = 0; back < 2; ++back)
@@ -491,10 +497,15 @@ SunBounceGather::SparseRows SunBounceGather::vertex_rows() const {
   const auto& g = m_scene->impl().geometry;
   const bool translucent = !g.triangle_diffuse_transmittance.empty();
   SparseRows rows;
-  // At most 3 entries per hit (6 translucent): reserved, not touched, so the vectors never move.
-  std::size_t hits = 0;
-  for (std::size_t k = 0; k < m_side_of_slot.size(); ++k) hits += slot_hits(k).size();
-  const std::size_t upper = hits * (translucent ? 6 : 3);
+  const bool merged = !m_shared.merged_side.empty();
+  // At most the transfer's merged entries of a shared row, 3 entries per hit (6 translucent) of the others.
+  std::size_t upper = 0;
+  for (std::size_t k = 0; k < m_side_of_slot.size(); ++k) {
+    const std::int32_t q = m_shared_row_of_slot[k];
+    upper += q >= 0 && merged ? m_shared.merged_offsets[static_cast<std::size_t>(q) + 1] -
+                                    m_shared.merged_offsets[static_cast<std::size_t>(q)]
+                              : slot_hits(k).size() * (translucent ? 6 : 3);
+  }
   rows.slot.reserve(upper);
   rows.weight.reserve(upper);
   rows.offsets.reserve(m_side_of_slot.size() + 1);
@@ -511,7 +522,6 @@ SunBounceGather::SparseRows SunBounceGather::vertex_rows() const {
       acc[q] += w * bary[j];
     }
   };
-  const bool merged = !m_shared.merged_side.empty();
   for (std::size_t r = 0; r < m_side_of_slot.size(); ++r) {
     if (const std::int32_t q = m_shared_row_of_slot[r]; q >= 0 && merged) {
       // The transfer merged this side's hits already: its weights (× N: this row's weights have no 1/N).
@@ -544,7 +554,43 @@ SunBounceGather::SparseRows SunBounceGather::vertex_rows() const {
     rows.offsets.push_back(rows.slot.size());
     touched.clear();
   }
+  if (rows.slot.size() < rows.slot.capacity() / 2) {  // mostly own rows, merged: trim the reserve
+    rows.slot.shrink_to_fit();
+    rows.weight.shrink_to_fit();
+  }
   return rows;
+}
+
+// Keeps only the rows of m_shared that slots use (the transfer may have computed sides the gather does not
+// need, e.g. every front for its vertex output), when they are under 90 % of its hits.
+void SunBounceGather::compact_shared() {
+  std::size_t used = 0;
+  for (std::size_t k = 0; k < m_side_of_slot.size(); ++k)
+    if (m_shared_row_of_slot[k] >= 0) used += slot_hits(k).size();
+  if (static_cast<double>(used) >= 0.9 * static_cast<double>(m_shared.hits.size())) return;
+  GatherHits kept;
+  const bool merged = !m_shared.merged_side.empty();
+  for (std::size_t k = 0; k < m_side_of_slot.size(); ++k) {
+    const std::int32_t q = m_shared_row_of_slot[k];
+    if (q < 0) continue;
+    const auto r = static_cast<std::size_t>(q);
+    const auto b = static_cast<std::ptrdiff_t>(m_shared.offsets[r]), e = static_cast<std::ptrdiff_t>(m_shared.offsets[r + 1]);
+    kept.point.push_back(m_shared.point[r]);
+    kept.rays.push_back(m_shared.rays[r]);
+    kept.hits.insert(kept.hits.end(), m_shared.hits.begin() + b, m_shared.hits.begin() + e);
+    if (!m_shared.tau.empty()) kept.tau.insert(kept.tau.end(), m_shared.tau.begin() + b, m_shared.tau.begin() + e);
+    kept.offsets.push_back(kept.hits.size());
+    if (merged) {
+      const auto mb = static_cast<std::ptrdiff_t>(m_shared.merged_offsets[r]);
+      const auto me = static_cast<std::ptrdiff_t>(m_shared.merged_offsets[r + 1]);
+      kept.merged_side.insert(kept.merged_side.end(), m_shared.merged_side.begin() + mb, m_shared.merged_side.begin() + me);
+      kept.merged_weight.insert(kept.merged_weight.end(), m_shared.merged_weight.begin() + mb,
+                                m_shared.merged_weight.begin() + me);
+      kept.merged_offsets.push_back(kept.merged_side.size());
+    }
+    m_shared_row_of_slot[k] = static_cast<std::int32_t>(kept.point.size() - 1);
+  }
+  m_shared = std::move(kept);
 }
 
 std::span<const StoredHit> SunBounceGather::slot_hits(std::size_t k) const {
@@ -691,7 +737,7 @@ void SunBounceGather::evaluate(const Vec3& s, double E_vn_lx, double radius_rad,
       std::uint64_t traced = 0;
       std::vector<SurfaceHit> retraced;
       std::vector<float> retraced_tau;
-      std::vector<Vec3> dirs(m_store_point_hits ? 0 : static_cast<std::size_t>(m_rays));
+      std::vector<Vec3> dirs;
       std::vector<RTCRayHit> rtc_hits;
       for (std::size_t p = r.begin(); p != r.end(); ++p) {
         std::span<const SurfaceHit> hits;
@@ -700,13 +746,17 @@ void SunBounceGather::evaluate(const Vec3& s, double E_vn_lx, double radius_rad,
           hits = m_point_hits[p];
           if (!m_point_tau.empty()) tau = m_point_tau[p].data();
         } else {
-          retraced.clear();
+          // The transfer's hits of this point (kept), then its own rays traced again (same seeds).
+          retraced.assign(m_point_hits[p].begin(), m_point_hits[p].end());
           retraced_tau.clear();
-          gather_hits(impl, m_point_origin[p], m_point_normal[p], m_rays, point_seed(m_seed, kStreamSunGather, p), dirs,
-                      rtc_hits, [&](std::uint32_t tri, float u, float v, float t) {
-                        retraced.push_back(SurfaceHit{tri, u, v});
-                        retraced_tau.push_back(t);
-                      });
+          if (!m_point_tau.empty()) retraced_tau.assign(m_point_tau[p].begin(), m_point_tau[p].end());
+          if (m_point_own_rays[p] > 0)
+            gather_hits(impl, m_point_origin[p], m_point_normal[p], m_point_own_rays[p],
+                        point_seed(m_seed, kStreamSunGather, p), dirs, rtc_hits,
+                        [&](std::uint32_t tri, float u, float v, float t) {
+                          retraced.push_back(SurfaceHit{tri, u, v});
+                          retraced_tau.push_back(t);
+                        });
           hits = retraced;
           if (impl.glass) tau = retraced_tau.data();
         }

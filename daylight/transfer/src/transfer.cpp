@@ -1029,6 +1029,17 @@ class Tracer {
 // each list as it is copied.
 void append_gathers(std::vector<SideHitList>& kept, const std::vector<std::uint32_t>& point, bool merged,
                     GatherHits& out) {
+  std::size_t hits = 0, entries = 0;
+  for (const SideHitList& k : kept) {
+    hits += k.hits.size();
+    entries += k.merged.size();
+  }
+  out.hits.reserve(out.hits.size() + hits);
+  if (!kept.empty() && !kept.front().tau.empty()) out.tau.reserve(out.tau.size() + hits);
+  if (merged) {
+    out.merged_side.reserve(out.merged_side.size() + entries);
+    out.merged_weight.reserve(out.merged_weight.size() + entries);
+  }
   for (std::size_t i = 0; i < kept.size(); ++i) {
     out.point.push_back(point[i]);
     out.rays.push_back(kept[i].rays);
@@ -1446,7 +1457,10 @@ TransferResult compute_transfer(const RayScene& scene, std::span<const SamplePoi
         spec.direct_fine = s.sky_patches > 0;
         spec.store_gathers = &sensor_gathers;
       }
-      std::vector<SideHitList> kept(s.keep_gather_hits ? S : 0);
+      // Kept within a quarter of the memory limit (SunBounceGather's own limit for points' hits, by default).
+      const bool keep_sensors = s.keep_gather_hits && static_cast<double>(S) * sensor_rays * sizeof(StoredHit) <=
+                                                         0.25 * static_cast<double>(s.gather_memory_limit_bytes);
+      std::vector<SideHitList> kept(keep_sensors ? S : 0);
       spec.keep_hits = kept.empty() ? nullptr : &kept;
       tracer.run(sp, spec, store_sensors ? &direct : nullptr, store_sensors ? &fine_rows : nullptr, nullptr);
       std::vector<std::uint32_t> index(kept.size());
@@ -1488,7 +1502,8 @@ TransferResult compute_transfer(const RayScene& scene, std::span<const SamplePoi
       const Points vp = make_side_points(v_origin, v_normal, support, vertex_rays, s, frontier);
       std::vector<double> rows(frontier.size() * R, 0.0);
       std::vector<GatherList> lists(store ? frontier.size() : 0);
-      std::vector<SideHitList> kept(s.keep_gather_hits && bounces > 0 ? frontier.size() : 0);
+      // Kept while the merged gathers are (store: within the memory limit).
+      std::vector<SideHitList> kept(s.keep_gather_hits && bounces > 0 && store ? frontier.size() : 0);
       PassSpec spec;
       spec.trace_hits = bounces > 0;
       spec.direct_rows = true;

@@ -222,7 +222,9 @@ struct TransferSettings {
   std::span<const SamplePoint> activation_sensors;
   /// Keep the gathers' hits as traced (TransferResult::gathers: every computed vertex side's and, from
   /// the bounce pass, every sensor's), for a SunBounceGather on the same scene, which then traces only what
-  /// they lack. Costs 12 bytes per hit (16 in a glazed scene) and 8 per merged entry. bounces > 0 only.
+  /// they lack. Costs 12 bytes per hit (16 in a glazed scene) and 8 per merged entry. bounces > 0 only; the
+  /// sides' only while their merged gathers are stored (gather_memory_limit_bytes), the sensors' only
+  /// within a quarter of that limit.
   bool keep_gather_hits = false;
 };
 
@@ -423,8 +425,10 @@ void sun_visibility_by_group(const RayScene& scene, std::span<const SamplePoint>
 /// sparse-row entries multiply-adds (the vertex sides' hits merged per side they interpolate from, built
 /// once: at most 3 per hit, 6 on translucent surfaces; equal to the per-hit sums to rounding).
 /// Memory: 12 bytes per stored hit (triangle and barycentrics; 16 in a glazed scene, with τ of the panes on
-/// the way) and 12 per sparse-row entry plus 8 per vertex side; the points' hits only up to 256 MB
-/// (kPointHitMemoryLimitBytes; beyond, each frame traces them again). bounces = 0 gives 0.
+/// the way), 12 per sparse-row entry, ~60 per vertex side and 24 per triangle (its faces' slots); the
+/// points' own hits only up to 256 MB (kPointHitMemoryLimitBytes; beyond, each frame traces them again, the
+/// transfer's hits of a point being kept either way: the same numbers). Rows of the traced gathers that no
+/// computed side uses are dropped once they are over a tenth of its hits. bounces = 0 gives 0.
 class SunBounceGather {
  public:
   /// rays, vertex_rays in [1, 1 048 576]; vertex_rays = 0 means the same as rays. traced: the gathers a
@@ -459,6 +463,9 @@ class SunBounceGather {
   std::size_t m_points = 0;
   std::vector<std::vector<SurfaceHit>> m_point_hits;  // per point (when stored)
   std::vector<std::vector<float>> m_point_tau;        // τ of the panes on the way to each hit (glazed scenes)
+  // Rays each point traces itself (rays, or rays − N after the N hits of the transfer's gather, which are
+  // kept in m_point_hits even when the rest is traced again every frame).
+  std::vector<int> m_point_own_rays;
   bool m_store_point_hits = true;
   std::uint64_t m_seed = 0;
   std::vector<Vec3> m_point_origin, m_point_normal;
@@ -475,11 +482,12 @@ class SunBounceGather {
   std::vector<std::vector<SurfaceHit>> m_own_hits;
   std::vector<std::vector<float>> m_own_tau;
   std::span<const SurfaceHit> slot_hits(std::size_t k) const;
+  void compact_shared();
   const float* slot_tau(std::size_t k) const;  // null without panes
   std::vector<double> m_inv_vertex_rays;  // per slot: 1/N of its gather
   std::size_t m_reused_sides = 0, m_reused_points = 0;
-  // The barycentric interpolations of a row's stored hits, merged per vertex side (in side order, so that
-  // sums do not depend on slot numbering): row r's value for per-slot f is Σ weight[i] f[slot[i]].
+  // The barycentric interpolations of a row's stored hits, merged per vertex side (in the order the hits
+  // first meet them: sums independent of slot numbering): row r's value for per-slot f is Σ weight[i] f[slot[i]].
   struct SparseRows {
     std::vector<std::size_t> offsets{0};
     std::vector<std::uint32_t> slot;
