@@ -145,6 +145,11 @@ TEST(TransferCli, SkyRepresentationFollowsTheSkyAndTheFileKeepsIt) {
   ASSERT_EQ(a.status, 0) << a.err;
   EXPECT_NE(a.out.find("# sky representation: sky patches (Reinhart MF 4"), std::string::npos) << a.out;
   EXPECT_NE(a.out.find("sky error bounds"), std::string::npos) << a.out;
+  // Read back from the file (no traced gathers there): the same numbers, the sun's interreflection included.
+  const auto cached = run("transfer " + kScene + " --sensors " + kSensors + kFast + sunny + "--out " + file);
+  ASSERT_EQ(cached.status, 0) << cached.err;
+  EXPECT_NE(cached.err.find("reusing"), std::string::npos) << cached.err;
+  EXPECT_EQ(parse_output(cached.out).rows, parse_output(a.out).rows);
   const auto f = apps::read_transfer_file(file, 0);
   ASSERT_EQ(f.status, apps::CacheStatus::Valid);
   const dl::PatchField* direct = f.file.find_patch_field("sensors_direct_patches");
