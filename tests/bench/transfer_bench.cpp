@@ -285,11 +285,8 @@ void room(bool quick) {
   std::vector<SunRow> sun_rows = {{256, 1, 0.5}, {256, 2, 0.5}, {256, 4, 0.5}, {256, 6, 0.5}, {256, 8, 0.5},
                                   {64, 8, 0.5},  {1024, 8, 0.5}, {256, 8, 0.25}, {256, 8, 1.0}};
   if (quick) sun_rows.resize(3);
-  for (const SunRow& row : sun_rows) {
-    const dl::RayScene scene(dl::refine_geometry(geom, row.edge));
-    Timer t;
-    const dl::SunBounceGather gather(scene, pts, row.rays, 7, 0, row.bounces);
-    const double pre = t.wall();
+  // One row: the gather evaluated (exact and interpolated vertex hits) against the reference.
+  auto sun_row = [&](const std::string& method, int rays, const dl::SunBounceGather& gather, double pre) {
     std::vector<double> e(pts.size());
     Timer tf;
     gather.evaluate(sun, 80000.0, 0.00465, {}, e);
@@ -300,19 +297,26 @@ void room(bool quick) {
     Timer tf2;
     gather.evaluate(sun, 80000.0, 0.00465, fast, e_interp);
     const double frame_fast = tf2.wall();
-    double bias_fast = 0.0;
-    for (std::size_t p = 0; p < pts.size(); ++p)
-      bias_fast += (e_interp[p] - sref.parts[p].interreflected_lx) / sref.parts[p].interreflected_lx / pts.size();
-    double mean = 0.0, err_all = 0.0, bias = 0.0;
+    double mean = 0.0, err_all = 0.0, bias = 0.0, bias_fast = 0.0;
     for (std::size_t p = 0; p < pts.size(); ++p) {
+      const double ir = sref.parts[p].interreflected_lx;
       mean += e[p] / pts.size();
-      const double d = (e[p] - sref.parts[p].interreflected_lx) / sref.parts[p].interreflected_lx;
-      err_all += std::abs(d) / pts.size();
-      bias += d / pts.size();
+      err_all += std::abs(e[p] - ir) / ir / pts.size();
+      bias += (e[p] - ir) / ir / pts.size();
+      bias_fast += (e_interp[p] - ir) / ir / pts.size();
     }
-    std::printf("| gather, %d bounce(s), max edge %.2f m (%zu vertices) | %d | %.0f | %.1f | %+.1f | %+.1f | %.3f | %.4f | %.4f |\n",
-                row.bounces, row.edge, scene.geometry().positions.size(), row.rays, mean, 100 * err_all, 100 * bias,
-                100 * bias_fast, pre, frame, frame_fast);
+    std::printf("| %s | %d | %.0f | %.1f | %+.1f | %+.1f | %.3f | %.4f | %.4f |\n", method.c_str(), rays, mean, 100 * err_all,
+                100 * bias, 100 * bias_fast, pre, frame, frame_fast);
+  };
+  char label[256];
+  for (const SunRow& row : sun_rows) {
+    const dl::RayScene scene(dl::refine_geometry(geom, row.edge));
+    Timer t;
+    const dl::SunBounceGather gather(scene, pts, row.rays, 7, 0, row.bounces);
+    const double pre = t.wall();
+    std::snprintf(label, sizeof label, "gather, %d bounce(s), max edge %.2f m (%zu vertices)", row.bounces, row.edge,
+                  scene.geometry().positions.size());
+    sun_row(label, row.rays, gather, pre);
   }
   {
     // The study's path: the bounce pass keeps its gathers (keep_gather_hits) and the sun gather takes them
@@ -335,28 +339,11 @@ void room(bool quick) {
     const dl::SunBounceGather gather(*kept.scene, pts, 256, 7, 0, 8, 256, dl::SunBounceGather::kPointHitMemoryLimitBytes,
                                      std::move(kept.gathers));
     const double pre = t.wall(), pre_cpu = t.cpu();
-    std::vector<double> e(pts.size());
-    Timer tf;
-    gather.evaluate(sun, 80000.0, 0.00465, {}, e);
-    const double frame = tf.wall();
-    std::vector<double> e_interp(pts.size());
-    dl::SunSettings fast;
-    fast.exact_vertex_hits = false;
-    Timer tf2;
-    gather.evaluate(sun, 80000.0, 0.00465, fast, e_interp);
-    const double frame_fast = tf2.wall();
-    double mean = 0.0, err_all = 0.0, bias = 0.0, bias_fast = 0.0;
-    for (std::size_t p = 0; p < pts.size(); ++p) {
-      mean += e[p] / pts.size();
-      const double d = (e[p] - sref.parts[p].interreflected_lx) / sref.parts[p].interreflected_lx;
-      err_all += std::abs(d) / pts.size();
-      bias += d / pts.size();
-      bias_fast += (e_interp[p] - sref.parts[p].interreflected_lx) / sref.parts[p].interreflected_lx / pts.size();
-    }
-    std::printf("| gather from the transfer's gathers, 8 bounce(s), max edge 0.50 m (%zu vertices; %zu of %zu sides and %zu of "
-                "%zu points reused) | 256 | %.0f | %.1f | %+.1f | %+.1f | %.3f | %.4f | %.4f |\n",
-                vertices, gather.reused_sides(), gather.vertex_sides(), gather.reused_points(), pts.size(), mean,
-                100 * err_all, 100 * bias, 100 * bias_fast, pre, frame, frame_fast);
+    std::snprintf(label, sizeof label,
+                  "gather from the transfer's gathers, 8 bounce(s), max edge 0.50 m (%zu vertices; %zu of %zu sides and "
+                  "%zu of %zu points reused)",
+                  vertices, gather.reused_sides(), gather.vertex_sides(), gather.reused_points(), pts.size());
+    sun_row(label, 256, gather, pre);
     std::printf("\nThe last row takes the hits the bounce pass traced (dl::TracedGathers): its precomputation is %.3f s "
                 "CPU, and the transfer that keeps them %.3f s CPU instead of %.3f s.\n",
                 pre_cpu, kept_cpu, plain_cpu);

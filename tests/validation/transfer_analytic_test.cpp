@@ -215,6 +215,20 @@ TEST(TransferAnalytic, HalfReflectanceBoxAgainstBruteForce) {
   }
 }
 
+// The path tracer with the sky and the ground switched off: the sun alone, 40000 paths of 12 bounces.
+dl::ReferenceResult sun_only_reference(const dl::RayScene& scene, const std::vector<dl::SamplePoint>& pts, const Vec3& sun,
+                                       double E_vn) {
+  dl::ReferenceSky sky;
+  sky.sky_luminance_cd_m2 = [](const Vec3&) { return 0.0; };
+  sky.has_sun = true;
+  sky.sun_direction = sun;
+  sky.sun_E_vn_lx = E_vn;
+  dl::ReferenceSettings rs;
+  rs.paths = 40000;
+  rs.bounces = 12;
+  return dl::reference_illuminance(scene, pts, sky, rs);
+}
+
 TEST(TransferAnalytic, SunInterreflectionAgainstBruteForce) {
   // Open box lit by a high sun: direct sun visibility and the sun's interreflected light (SunBounceGather,
   // 8 bounces) against the path tracer with the sky and ground switched off.
@@ -228,15 +242,7 @@ TEST(TransferAnalytic, SunInterreflectionAgainstBruteForce) {
   std::vector<double> ir(pts.size()), vis(pts.size());
   gather.evaluate(sun, E_vn, 0.00465, {}, ir);
   dl::sun_visibility(scene, pts, sun, 0.00465, {}, vis);
-  dl::ReferenceSky sky;
-  sky.sky_luminance_cd_m2 = [](const Vec3&) { return 0.0; };
-  sky.has_sun = true;
-  sky.sun_direction = sun;
-  sky.sun_E_vn_lx = E_vn;
-  dl::ReferenceSettings rs;
-  rs.paths = 40000;
-  rs.bounces = 12;
-  const auto ref = dl::reference_illuminance(scene, pts, sky, rs);
+  const auto ref = sun_only_reference(scene, pts, sun, E_vn);
   for (std::size_t p = 0; p < pts.size(); ++p) {
     EXPECT_GT(ref.parts[p].interreflected_lx, 0.02 * E_vn) << p;  // a substantial interreflected part
     EXPECT_NEAR(dl::direct_sun_illuminance_lx(vis[p], E_vn, glm::dot(pts[p].normal, sun)), ref.parts[p].sun_lx,
@@ -324,15 +330,7 @@ TEST(TransferAnalytic, SunInterreflectionFromTheTransfersGathersAgainstBruteForc
   retraced.evaluate(sun, E_vn, 0.00465, {}, ir_retraced);
   EXPECT_EQ(ir_one, ir);       // thread-independent
   EXPECT_EQ(ir_retraced, ir);  // the transfer's hits kept, the own rays traced again: the same numbers
-  dl::ReferenceSky sky;
-  sky.sky_luminance_cd_m2 = [](const Vec3&) { return 0.0; };
-  sky.has_sun = true;
-  sky.sun_direction = sun;
-  sky.sun_E_vn_lx = E_vn;
-  dl::ReferenceSettings rs;
-  rs.paths = 40000;
-  rs.bounces = 12;
-  const auto ref = dl::reference_illuminance(*t.scene, pts, sky, rs);
+  const auto ref = sun_only_reference(*t.scene, pts, sun, E_vn);
   for (std::size_t p = 0; p < pts.size(); ++p) {
     EXPECT_NEAR(ir[p], ref.parts[p].interreflected_lx, 0.05 * ref.parts[p].interreflected_lx + 3.0 * ref.standard_error_lx[p])
         << p;
