@@ -463,6 +463,22 @@ TEST(TransferGlazing, APaneOfUnitNeutralTransmittanceChangesNothing) {
   dl::SunBounceGather(*a.scene, pts, 256, 7, 0, 4, 64).evaluate(sun, 80000.0, 0.00465, {}, ia);
   dl::SunBounceGather(*b.scene, pts, 256, 7, 0, 4, 64).evaluate(sun, 80000.0, 0.00465, {}, ib);
   EXPECT_EQ(ia, ib);
+  // From the transfers' gathers: the glazed one carries τ = 1 per hit, the same numbers.
+  s.keep_gather_hits = true;
+  auto ta = dl::compute_sensor_transfer(open, pts, s);
+  auto tb = dl::compute_sensor_transfer(glazed, pts, s);
+  EXPECT_TRUE(ta.gathers.sides.tau.empty());
+  ASSERT_EQ(tb.gathers.sides.tau.size(), tb.gathers.sides.hits.size());
+  ASSERT_EQ(tb.gathers.sensors.tau.size(), tb.gathers.sensors.hits.size());
+  EXPECT_EQ(ta.gathers.sides.hits.size(), tb.gathers.sides.hits.size());
+  constexpr double kLimit = dl::SunBounceGather::kPointHitMemoryLimitBytes;
+  std::vector<double> ja(pts.size()), jb(pts.size());
+  dl::SunBounceGather(*ta.scene, pts, 256, 7, 0, 4, 64, kLimit, std::move(ta.gathers)).evaluate(sun, 80000.0, 0.00465, {}, ja);
+  dl::SunBounceGather(*tb.scene, pts, 256, 7, 0, 4, 64, kLimit, std::move(tb.gathers)).evaluate(sun, 80000.0, 0.00465, {}, jb);
+  for (std::size_t p = 0; p < pts.size(); ++p) {
+    EXPECT_GT(ja[p], 0.0) << p;
+    EXPECT_NEAR(ja[p], jb[p], 1e-9 * ja[p]) << p;
+  }
 }
 
 TEST(TransferGlazing, TwoPanesGiveTauSquaredAtNormalIncidence) {
@@ -643,6 +659,18 @@ TEST(TransferGlazing, TranslucentPanePassesItsDiffuseTransmittanceOfTheSkyAndThe
   const dl::SunBounceGather gather(scene, pts, 1024, 7, 0, 2, 64);
   std::vector<double> ir(1);
   gather.evaluate({0, 0, 1}, 100000.0, 0.00465, {}, ir);
+  EXPECT_NEAR(ir[0], 0.5 * 100000.0, 1e-3 * 0.5 * 100000.0);
+  // The same from the transfer's gathers: its sensor's hits on the pane's underside pass on τ_d of the
+  // sunlit other face.
+  dl::TransferSettings keep = s;
+  keep.keep_gather_hits = true;
+  dl::TracedGathers traced = dl::compute_transfer(scene, pts, keep).gathers;
+  ASSERT_EQ(traced.sensors.point.size(), 1u);
+  ASSERT_GT(traced.sensors.hits.size(), 0u);
+  const dl::SunBounceGather from_transfer(scene, pts, 1024, 7, 0, 2, 64, dl::SunBounceGather::kPointHitMemoryLimitBytes,
+                                          std::move(traced));
+  EXPECT_EQ(from_transfer.reused_points(), 1u);
+  from_transfer.evaluate({0, 0, 1}, 100000.0, 0.00465, {}, ir);
   EXPECT_NEAR(ir[0], 0.5 * 100000.0, 1e-3 * 0.5 * 100000.0);
   dl::SceneGeometry bad = g;
   bad.triangle_diffuse_transmittance[0] = 0.95;  // ρ + τ_d > 1
