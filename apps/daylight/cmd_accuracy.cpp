@@ -535,8 +535,8 @@ void sunny_room_section(std::ostream& md, const Options& o) {
   const double ov = median(overcast_cpu), sunny = median(sunny_cpu);
   md << "CPU of the default study in this run: the sunny cases above, median " << fmt(sunny, "%.2f")
      << " s; the same study under the CIE overcast sky (SH, no sun), median of 3, " << fmt(ov, "%.2f")
-     << " s. (Issue 9's 1.5 × is against the overcast study of the build it was filed on, measured "
-        "against that binary: README.)\n\n";
+     << " s. (The ratio to another build's overcast study: tests/bench/study_cpu_ab.py, run against that "
+        "binary.)\n\n";
 }
 
 int run(const Options& o) {

@@ -349,7 +349,6 @@ SunBounceGather::SunBounceGather(const RayScene& scene, std::span<const SamplePo
   m_point_hits.resize(points.size());
   m_point_tau.resize(glass ? points.size() : 0);
   m_point_own_rays.assign(points.size(), rays);
-  m_shared = std::move(traced.sides);
   const auto& g = impl.geometry;
   const std::size_t V = g.positions.size();
   VertexSupport support;  // the vertices' gathers start over their supports (ray_scene_impl.hpp)
@@ -362,6 +361,7 @@ SunBounceGather::SunBounceGather(const RayScene& scene, std::span<const SamplePo
   tbb::task_arena arena(resolve_threads(threads));
   m_slot.assign(bounces >= 2 ? 2 * V : 0, -1);
   if (bounces == 0) return;
+  m_shared = std::move(traced.sides);
   // The points' hits are stored while they fit the memory limit (at most 12 bytes per ray); beyond it each
   // frame traces the same rays again (same seeds: the same hits, the same numbers).
   m_store_point_hits = static_cast<double>(points.size()) * rays * sizeof(SurfaceHit) <= point_hit_memory_limit_bytes;

@@ -434,8 +434,9 @@ class SunBounceGather {
   /// rays, vertex_rays in [1, 1 048 576]; vertex_rays = 0 means the same as rays. traced: the gathers a
   /// transfer's bounce pass traced on this same scene for these points (TransferSettings::keep_gather_hits;
   /// may be empty). A vertex side found in traced.sides takes its hits and ray count instead of tracing
-  /// vertex_rays of its own; a point with a row in traced.sensors of N ≤ rays rays takes those hits and
-  /// traces rays − N more (while the points' hits are stored). The transfer traces the same kind of cosine
+  /// vertex_rays of its own; a point with a row in traced.sensors of N ≤ rays rays takes those hits (kept
+  /// also when the points' own hits are traced again every frame) and traces rays − N more. The transfer
+  /// traces the same kind of cosine
   /// gather from the same origins (over the same vertex supports): the same estimators with other random
   /// directions. InvalidArgument if its rows do not fit this scene and these points.
   SunBounceGather(const RayScene& scene, std::span<const SamplePoint> points, int rays, std::uint64_t seed = 7,
