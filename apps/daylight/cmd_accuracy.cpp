@@ -415,7 +415,7 @@ void sunny_room_section(std::ostream& md, const Options& o) {
     std::string label;
     apps::StudySettings settings;
   };
-  std::vector<Config> configs(o.quick ? 1 : 4);
+  std::vector<Config> configs(o.quick ? 1 : 6);
   configs[0].label = "default";
   if (!o.quick) {
     configs[1].label = "SH 3 bands (the sky in SH)";
@@ -424,6 +424,10 @@ void sunny_room_section(std::ostream& md, const Options& o) {
     configs[2].settings.sun_bounce_rays = 256;
     configs[3].label = "default, --max-edge 0.35";
     configs[3].settings.max_edge_m = 0.35;
+    configs[4].label = "default, --sun-bounce-lit-samples 0 (the cosine gather alone)";
+    configs[4].settings.sun_bounce_lit_samples = 0;
+    configs[5].label = "default, --sun-bounce-lit-samples 256";
+    configs[5].settings.sun_bounce_lit_samples = 256;
   }
   md << "## 5. The side-lit room with the sun\n\nThe example room (96 sensors) under skies with a sun, direct "
         "sun included, against the brute-force path tracer (`daylight transfer --reference`, its files in "

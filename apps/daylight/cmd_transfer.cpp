@@ -286,6 +286,7 @@ int run(Options o) {
   if (sky->has_sun()) {
     dl::SunSettings ss;
     ss.disc_samples = settings.sun_disc_samples;
+    ss.lit_area_samples = settings.sun_bounce_lit_samples;
     ss.threads = settings.threads;
     std::vector<double> vis(n);
     const dl::Vec3 s = sky->sun_direction();

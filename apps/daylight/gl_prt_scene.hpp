@@ -52,6 +52,7 @@ struct PrtSceneOptions : apps::SceneFrameOptions {
   int max_triangles = 200000;     ///< --max-edge auto's budget of rendered triangles, [1, 1e8]
   int sun_bounce_rays = 128;      ///< 0 = no sun interreflection, else [8, 4096]
   int sun_disc_samples = 1;       ///< per-vertex sun visibility rays, [1, 256]
+  int sun_bounce_lit_samples = 64;  ///< dl::SunSettings::lit_area_samples, [0, 65536] (as in study and transfer)
   int threads = 0;
   std::string back_sides = "traced";  ///< traced | front (file comment)
 
@@ -71,6 +72,10 @@ struct PrtSceneOptions : apps::SceneFrameOptions {
         ->capture_default_str();
     app.add_option("--sun-disc-samples", sun_disc_samples,
                    "Per-vertex sun visibility rays over the disc (--shadow vertex), [1, 256]")
+        ->capture_default_str();
+    app.add_option("--sun-bounce-lit-samples", sun_bounce_lit_samples,
+                   "Points on the sunlit surfaces per gather of the sun's interreflection (each vertex's), combined with "
+                   "its rays by multiple importance sampling; 0 = the rays alone [0, 65536]")
         ->capture_default_str();
     app.add_option("--threads", threads, "Worker threads for the precomputation, 0 = all, [0, 1024]")
         ->capture_default_str();
@@ -105,6 +110,7 @@ struct PrtSceneOptions : apps::SceneFrameOptions {
     dl::require_in_range("--max-triangles", max_triangles, 1, 100'000'000);
     if (sun_bounce_rays != 0) dl::require_in_range("--sun-bounce-rays", sun_bounce_rays, 8, 4096);
     dl::require_in_range("--sun-disc-samples", sun_disc_samples, 1, 256);
+    dl::require_in_range("--sun-bounce-lit-samples", sun_bounce_lit_samples, 0, 65536);
     dl::require_in_range("--threads", threads, 0, 1024);
     if (back_sides != "traced" && back_sides != "front")
       throw dl::InvalidArgument("--back-sides = '" + back_sides + "' (valid: traced, front)");
@@ -498,6 +504,7 @@ class PrtScene {
     }
     if (bounce && m_bounce) {
       ss.disc_samples = 1;
+      ss.lit_area_samples = m_options.sun_bounce_lit_samples;
       buf.resize(m_bounce->points());
       m_bounce->evaluate(sky.sun_direction(), 1.0, sky.sun_angular_radius_rad(), ss, buf);  // per lux of E_vn
       for (std::size_t v = 0; v < nv; ++v) sun_bounce[v] = static_cast<float>(buf[v]);

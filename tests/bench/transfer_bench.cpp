@@ -278,9 +278,11 @@ void room(bool quick) {
               "reflection (ceiling, walls), so a one-bounce gather sees almost nothing.\n\n",
               rs.paths, rs.bounces, sref_s, direct_ref, ir_all, max_se_sun);
   std::printf("Columns: exact = a shadow ray per stored vertex hit (default); interpolated = vertex visibility "
-              "interpolated (exact_vertex_hits = false).\n\n");
+              "interpolated (exact_vertex_hits = false); rays alone = without the lit samples (lit_area_samples = 0; "
+              "default 64, combined with the rays by MIS).\n\n");
   std::printf("| method | rays per point | mean interreflected lx | mean abs err %% | bias %% | bias interpolated %% | "
-              "precompute s | per-frame s | per-frame s interpolated |\n|---|---|---|---|---|---|---|---|---|\n");
+              "mean abs err, rays alone %% | bias, rays alone %% | precompute s | per-frame s | per-frame s interpolated | "
+              "per-frame s, rays alone |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   struct SunRow { int rays, bounces; double edge; };
   std::vector<SunRow> sun_rows = {{256, 1, 0.5}, {256, 2, 0.5}, {256, 4, 0.5}, {256, 6, 0.5}, {256, 8, 0.5},
                                   {64, 8, 0.5},  {1024, 8, 0.5}, {256, 8, 0.25}, {256, 8, 1.0}};
@@ -297,16 +299,25 @@ void room(bool quick) {
     Timer tf2;
     gather.evaluate(sun, 80000.0, 0.00465, fast, e_interp);
     const double frame_fast = tf2.wall();
-    double mean = 0.0, err_all = 0.0, bias = 0.0, bias_fast = 0.0;
+    std::vector<double> e_rays(pts.size());
+    dl::SunSettings rays_alone;
+    rays_alone.lit_area_samples = 0;
+    Timer tf3;
+    gather.evaluate(sun, 80000.0, 0.00465, rays_alone, e_rays);
+    const double frame_rays = tf3.wall();
+    double mean = 0.0, err_all = 0.0, bias = 0.0, bias_fast = 0.0, err_rays = 0.0, bias_rays = 0.0;
     for (std::size_t p = 0; p < pts.size(); ++p) {
       const double ir = sref.parts[p].interreflected_lx;
       mean += e[p] / pts.size();
       err_all += std::abs(e[p] - ir) / ir / pts.size();
       bias += (e[p] - ir) / ir / pts.size();
       bias_fast += (e_interp[p] - ir) / ir / pts.size();
+      err_rays += std::abs(e_rays[p] - ir) / ir / pts.size();
+      bias_rays += (e_rays[p] - ir) / ir / pts.size();
     }
-    std::printf("| %s | %d | %.0f | %.1f | %+.1f | %+.1f | %.3f | %.4f | %.4f |\n", method.c_str(), rays, mean, 100 * err_all,
-                100 * bias, 100 * bias_fast, pre, frame, frame_fast);
+    std::printf("| %s | %d | %.0f | %.1f | %+.1f | %+.1f | %.1f | %+.1f | %.3f | %.4f | %.4f | %.4f |\n", method.c_str(), rays,
+                mean, 100 * err_all, 100 * bias, 100 * bias_fast, 100 * err_rays, 100 * bias_rays, pre, frame, frame_fast,
+                frame_rays);
   };
   char label[256];
   for (const SunRow& row : sun_rows) {

@@ -1,7 +1,7 @@
 // The scene options every program shares (apps::SceneFrameOptions): one spelling and one default in
-// study, transfer, render, view and animate; hostile scene files and materials tables fail with exit 2,
-// one line naming the file and the line/value, and nothing written; --units and the bounding box; the
-// materials listing of summary.json.
+// study, transfer, render, view and animate (and --sun-bounce-lit-samples, one default too); hostile scene
+// files and materials tables fail with exit 2, one line naming the file and the line/value, and nothing
+// written; --units and the bounding box; the materials listing of summary.json.
 
 #include <algorithm>
 #include <filesystem>
@@ -57,7 +57,8 @@ TEST(SceneOptionsCli, OneSpellingAndOneDefaultInEveryProgram) {
   for (const auto& p : progs) {
     const auto r = run_daylight(p + " --help");
     EXPECT_EQ(r.status, 0) << p;
-    for (const char* s : {"--scene", "--up TEXT=auto", "--north FLOAT=0", "--units TEXT=m", "--materials", "glTF 2.0 spec"})
+    for (const char* s : {"--scene", "--up TEXT=auto", "--north FLOAT=0", "--units TEXT=m", "--materials", "glTF 2.0 spec",
+                          "--sun-bounce-lit-samples INT=64"})
       EXPECT_NE(r.out.find(s), std::string::npos) << p << ": " << s;
   }
 }

@@ -128,6 +128,8 @@ TEST(StudyCli, BadInputFailsWithOneLineAndWritesNothing) {
       {"--lat 51 --lon 0 --time 2026-03-20T12:00:00Z --sky cie:16", "cie:16"},
       {"--lat 51 --lon 0 --time 2026-03-20T12:00:00Z --bands 0", "--bands"},
       {"--lat 51 --lon 0 --time 2026-03-20T12:00:00Z --side-importance 2", "--side-importance"},
+      {"--lat 51 --lon 0 --time 2026-03-20T12:00:00Z --sun-bounce-lit-samples -1", "--sun-bounce-lit-samples"},
+      {"--lat 51 --lon 0 --time 2026-03-20T12:00:00Z --sun-bounce-lit-samples 70000", "65536"},
       {"--lat 51 --lon 0", "time"},
   };
   for (const auto& c : cases) {

@@ -252,6 +252,72 @@ TEST(TransferAnalytic, SunInterreflectionAgainstBruteForce) {
   }
 }
 
+// Configuration factor from a point at height h above a plane, facing it, to the rectangle
+// [x1, x2] × [y1, y2] of that plane (coordinates relative to the point's foot): the signed corner
+// factors [Howell, B-3] superposed, G(x, y) = sgn x sgn y F_corner(|x|/h, |y|/h).
+double parallel_rectangle_factor(double h, double x1, double x2, double y1, double y2) {
+  auto G = [h](double x, double y) {
+    return (x < 0 ? -1.0 : 1.0) * (y < 0 ? -1.0 : 1.0) * corner_rectangle_factor(std::abs(x) / h, std::abs(y) / h);
+  };
+  return G(x2, y2) - G(x1, y2) - G(x2, y1) + G(x1, y1);
+}
+
+TEST(TransferAnalytic, LitSamplesGatherASmallSunPatchInClosedForm) {
+  // CIE 171's roof-light room (4 × 4 × 3 m, 1 × 1 m opening centred in the ceiling) under a zenith sun:
+  // the sun lights exactly the floor square under the opening (E_d = E_vn; the walls are parallel to the
+  // sun, everything else is in shade). With one bounce, a point facing the floor at height h receives
+  // E = ρ E_vn F (F: configuration factor to the lit square, closed form). The patch covers 1–4 % of the
+  // points' projected hemispheres: 64 cosine rays see it 1–3 times (errors of tens of %), the lit samples
+  // combined with them by MIS (SunSettings::lit_area_samples) get within 3 %, and many of both within 0.5 %.
+  dl::SceneGeometry g;
+  add_open_box_inward(g, 4, 4, 3, 0.0);
+  for (std::size_t t = 0; t < 2; ++t) g.triangle_reflectance[t] = 0.5;  // the floor (the walls black)
+  auto ceiling = [&](double x0, double x1, double y0, double y1) {  // facing down, into the room
+    add_quad(g, {x0, y0, 3}, {x0, y1, 3}, {x1, y1, 3}, {x1, y0, 3}, 0.0);
+  };
+  ceiling(0, 4, 0, 1.5);
+  ceiling(0, 4, 2.5, 4);
+  ceiling(0, 1.5, 1.5, 2.5);
+  ceiling(2.5, 4, 1.5, 2.5);
+  const dl::RayScene scene(dl::refine_geometry(g, 0.25));
+  const std::vector<dl::SamplePoint> pts{{{2.0, 2.0, 2.0}, {0, 0, -1}}, {{0.5, 0.5, 2.9}, {0, 0, -1}},
+                                         {{3.5, 2.2, 1.2}, {0, 0, -1}}, {{1.0, 3.6, 2.5}, {0, 0, -1}},
+                                         {{2.4, 0.3, 0.6}, {0, 0, -1}}};
+  const Vec3 sun{0.0, 0.0, 1.0};
+  const double E_vn = 100000.0, rho = 0.5;
+  auto relative_errors = [&](int rays, int lit_samples) {
+    const dl::SunBounceGather gather(scene, pts, rays, 7, 0, /*bounces=*/1);
+    dl::SunSettings ss;
+    ss.lit_area_samples = lit_samples;
+    std::vector<double> ir(pts.size());
+    gather.evaluate(sun, E_vn, 0.00465, ss, ir);
+    std::vector<double> err;
+    for (std::size_t p = 0; p < pts.size(); ++p) {
+      const Vec3& x = pts[p].position;
+      const double expected = rho * E_vn * parallel_rectangle_factor(x.z, 1.5 - x.x, 2.5 - x.x, 1.5 - x.y, 2.5 - x.y);
+      err.push_back((ir[p] - expected) / expected);
+    }
+    return err;
+  };
+  const auto mis = relative_errors(64, 256), cosine = relative_errors(64, 0), many = relative_errors(65536, 4096);
+  double mis_rms = 0.0, cosine_rms = 0.0;
+  for (std::size_t p = 0; p < pts.size(); ++p) {
+    EXPECT_LT(std::abs(mis[p]), 0.03) << p;
+    EXPECT_LT(std::abs(many[p]), 0.005) << p;
+    mis_rms += mis[p] * mis[p];
+    cosine_rms += cosine[p] * cosine[p];
+  }
+  EXPECT_GT(cosine_rms, 25.0 * mis_rms);  // the MIS estimate at least 5 × closer (RMS)
+  // Out of range: InvalidArgument.
+  const dl::SunBounceGather gather(scene, pts, 64, 7, 0, 1);
+  dl::SunSettings bad;
+  bad.lit_area_samples = -1;
+  std::vector<double> ir(pts.size());
+  EXPECT_THROW(gather.evaluate(sun, E_vn, 0.00465, bad, ir), dl::InvalidArgument);
+  bad.lit_area_samples = 65537;
+  EXPECT_THROW(gather.evaluate(sun, E_vn, 0.00465, bad, ir), dl::InvalidArgument);
+}
+
 TEST(TransferAnalytic, SunInterreflectionRetracedBeyondTheMemoryLimitIsIdentical) {
   // Over its memory limit the gather traces the points' rays again every frame instead of storing their
   // hits: the same seeds, the same hits, bit-identical numbers (and with culling of unlit triangles off).
@@ -264,20 +330,27 @@ TEST(TransferAnalytic, SunInterreflectionRetracedBeyondTheMemoryLimitIsIdentical
   const dl::SunBounceGather retraced(scene, pts, 256, 7, 0, 4, 64, /*point_hit_memory_limit_bytes=*/1.0);
   EXPECT_TRUE(stored.stores_point_hits());
   EXPECT_FALSE(retraced.stores_point_hits());
-  std::vector<std::vector<double>> by_cull;
-  for (bool cull : {true, false}) {
-    dl::SunSettings ss;
-    ss.cull_unlit_triangles = cull;
-    std::vector<double> a(pts.size()), b(pts.size());
-    stored.evaluate(sun, 80000.0, 0.00465, ss, a);
-    retraced.evaluate(sun, 80000.0, 0.00465, ss, b);
-    EXPECT_EQ(a, b);
-    for (double v : a) EXPECT_GT(v, 0.0);
-    by_cull.push_back(a);
-  }
-  // Culling skips shadow rays only on triangles that cannot be lit: the same sums (the sun spot here
-  // spans many vertices, the case the culling is exact for; transfer.hpp).
+  std::vector<std::vector<double>> by_cull, by_cull_mis;
+  for (bool cull : {true, false})
+    for (int lit_samples : {0, 64}) {
+      dl::SunSettings ss;
+      ss.cull_unlit_triangles = cull;
+      ss.lit_area_samples = lit_samples;
+      std::vector<double> a(pts.size()), b(pts.size());
+      stored.evaluate(sun, 80000.0, 0.00465, ss, a);
+      retraced.evaluate(sun, 80000.0, 0.00465, ss, b);
+      EXPECT_EQ(a, b);
+      for (double v : a) EXPECT_GT(v, 0.0);
+      (lit_samples == 0 ? by_cull : by_cull_mis).push_back(a);
+    }
+  // Culling skips shadow rays only on triangles that cannot be lit: the same sums for the cosine gather
+  // (the sun spot here spans many vertices, the case the culling is exact for; transfer.hpp). The lit
+  // samples' density follows the culling test, so with them the sums agree within their noise.
   EXPECT_EQ(by_cull[0], by_cull[1]);
+  for (std::size_t p = 0; p < pts.size(); ++p) {
+    EXPECT_NEAR(by_cull_mis[0][p], by_cull_mis[1][p], 0.05 * by_cull_mis[1][p]) << p;
+    EXPECT_NEAR(by_cull_mis[0][p], by_cull[0][p], 0.15 * by_cull[0][p]) << p;
+  }
 }
 
 TEST(TransferAnalytic, SunInterreflectionFromTheTransfersGathersAgainstBruteForce) {

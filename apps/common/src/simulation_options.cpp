@@ -60,6 +60,10 @@ void SimulationOptions::add_to(CLI::App& app) {
   app.add_option("--sun-disc-samples", s.sun_disc_samples, "Visibility rays over the sun's disc [1, 256]")->capture_default_str();
   app.add_option("--sun-bounce-rays", s.sun_bounce_rays, "Gather rays per sensor for the sun's interreflection [16, 65536]")
       ->capture_default_str();
+  app.add_option("--sun-bounce-lit-samples", s.sun_bounce_lit_samples,
+                 "Points on the sunlit surfaces per gather of the sun's interreflection (each sensor's and each bounce-mesh "
+                 "vertex's), combined with its rays by multiple importance sampling; 0 = the rays alone [0, 65536]")
+      ->capture_default_str();
   app.add_option("--sky-basis", sky_basis,
                  "Sky representation of the numbers: auto (SH where exact within --sh-error-target, else sky patches), sh, patches")
       ->capture_default_str();
@@ -112,7 +116,7 @@ nlohmann::ordered_json SimulationOptions::summary_json() const {
   const StudySettings& s = settings;
   return {{"bands", s.bands}, {"rays", s.rays}, {"bounce_rays", s.bounce_rays}, {"gather_rays", s.sensor_bounce_rays},
           {"bounces", s.bounces},
-          {"max_edge_m", s.max_edge_m}, {"max_edge_angle_deg", max_edge_angle_deg}, {"far_vertex_rays", far_vertex_rays}, {"side_importance", s.side_importance}, {"sun_disc_samples", s.sun_disc_samples}, {"sun_bounce_rays", s.sun_bounce_rays},
+          {"max_edge_m", s.max_edge_m}, {"max_edge_angle_deg", max_edge_angle_deg}, {"far_vertex_rays", far_vertex_rays}, {"side_importance", s.side_importance}, {"sun_disc_samples", s.sun_disc_samples}, {"sun_bounce_rays", s.sun_bounce_rays}, {"sun_bounce_lit_samples", s.sun_bounce_lit_samples},
           {"seed", s.seed}, {"sky_basis", sky_basis}, {"sky_patches_mf", s.sky_patches},
           {"sky_patch_depth", s.sky_patch_depth}, {"sky_patch_rays", s.sky_patch_rays},
           {"bounce_sky_patches_mf", s.bounce_sky_patches}, {"sh_error_target", s.sh_error_target}};

@@ -327,6 +327,7 @@ AnnualResult run_annual(const AnnualInput& in, const std::function<bool(double)>
                                                SunBounceGather::kPointHitMemoryLimitBytes, std::move(transfer.gathers));
   SunSettings sun_settings;
   sun_settings.disc_samples = in.settings.sun_disc_samples;
+  sun_settings.lit_area_samples = in.settings.sun_bounce_lit_samples;
   sun_settings.threads = 1;  // hours run in parallel
   tbb::task_arena arena(threads);
   const auto t_hourly = std::chrono::steady_clock::now();

@@ -33,6 +33,7 @@ void StudySettings::validate() const {
   require_in_range("--side-importance", side_importance, 0.0, 1.0);
   require_in_range("--sun-disc-samples", sun_disc_samples, 1, 256);
   require_in_range("--sun-bounce-rays", sun_bounce_rays, 16, 65536);
+  require_in_range("--sun-bounce-lit-samples", sun_bounce_lit_samples, 0, 65536);
   require_in_range("--threads", threads, 0, 1024);
   require_in_range("--sky-patches", sky_patches, 1, SkyPatches::kMaxSubdivision);
   require_in_range("--sky-patch-depth", sky_patch_depth, 1, 10);
@@ -183,6 +184,7 @@ StudyResult run_study(const StudyInput& in, const std::function<bool(double)>& p
   std::unique_ptr<SunBounceGather> gather;
   SunSettings sun_settings;
   sun_settings.disc_samples = in.settings.sun_disc_samples;
+  sun_settings.lit_area_samples = in.settings.sun_bounce_lit_samples;
   sun_settings.threads = in.settings.threads;
   std::vector<double> sun_ir(n, 0.0);
   double evaluate_s = 0.0;

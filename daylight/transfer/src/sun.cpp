@@ -264,6 +264,156 @@ void direct_at_hits(const RayScene::Impl& impl, std::span<const Hit> hits, const
   for (std::size_t j = 0; j < L.index.size(); ++j) L.direct[L.index[j]] = L.weight[j] * L.vis[j];
 }
 
+// The lit-area technique of the once-reflected sun (SunSettings::lit_area_samples), combined with the
+// cosine gather by the balance heuristic [Veach & Guibas 1995, "Optimally combining sampling techniques
+// for Monte Carlo rendering", eq. 6]. Its M points y per gather lie on the face sides that face the sun
+// and that the stored hits reach (a gather can see nothing else), with the area density
+// p_A = c ρ w / Σ_f A_f c_f ρ_f w_f (c = n_y·s; per face side f, uniform over each face; w = (1 + 2 × the
+// face's vertices that see the sun) / 7 from the frame's culling test, so that most samples land where
+// the sun is and partly lit faces keep some). For a gather from (o, n) of N cosine rays, whose density
+// at y in area measure is a b / (π r⁴) with d = y − o, r² = d·d, a = n·d, b = −n_y·d, both techniques'
+// contributions of y take the same bounded form
+//   g(y) = ρ E_d(y) a b / (N a b + π M p_A r⁴)   (≤ ρ E_d / N: no 1/r² spikes near the sampled surface),
+// a cosine hit's (1/N) w_c ρ E_d and a lit sample's (1/M) w_a f / p_A alike. Where a ≤ 0 or b ≤ 0 (seen
+// from o) or p_A = 0 only the cosine gather can produce y: its weight is 1 there. The weights depend on y
+// alone, so the sum is unbiased for the cosine gather's own estimate, even where the vertices' rays start
+// over the vertex's support and the lit samples connect to the vertex origin: the two differ only near
+// the vertex, where the cosine weight is ~1.
+// The samples come from a pool of P = 64 M per frame (stratified in the power CDF: u₀ = (k + ξ₀)/P),
+// whose sun visibility one batch of P shadow rays decides. Each gather takes every 64th from its own
+// offset: again a stratified sample of p_A, with the point in the face from a Kronecker sequence along
+// the subset (plastic-number constants [Roberts 2018, "The unreasonable effectiveness of quasirandom
+// sequences"], shifted per subset; square-root warp). The gathers' errors stay independent of each
+// other: one set shared by all would give every vertex the same error, which the sensors' gathers would
+// not average out (measured on the side-lit room: one shared set of 64 moved its mean by several %).
+struct LitSamples {
+  static constexpr std::size_t kPoolPerSample = 64;
+  std::size_t count = 0;              // M per gather (0: none)
+  std::vector<Vec3> position;         // the pool, lifted by ε along the lit side's normal
+  std::vector<Vec3> normal;           // unit normal of the lit side
+  std::vector<double> reflected;      // ρ E_d(y) = ρ E_vn c V_sun [lx], 0 in shadow
+  std::vector<double> pi_m_density;   // π M p_A [1/m²]
+  std::vector<double> side_pi_m_density;  // per face side 2 t + back: π M p_A, 0 where not sampled
+};
+
+// Draws the frame's pool (above) over the face sides that `reaches` (per face side 2 t + back) marks,
+// facing the sun, with ρ > 0, not panes, of weight(t) > 0 (w above; 0: cannot be lit).
+template <class Weight>
+void lit_samples(const RayScene::Impl& impl, const std::vector<std::uint8_t>& reaches, const Vec3& s, double E_vn_lx,
+                 double eps, const Vec3& b1, const Vec3& b2, double cos_r, int K, int M, std::uint64_t seed,
+                 const Weight& weight, LitSamples& S) {
+  S = LitSamples();
+  if (M <= 0 || !impl.scene || reaches.empty()) return;
+  const auto& g = impl.geometry;
+  std::vector<std::uint32_t> side;
+  std::vector<double> cdf, density;
+  double total = 0.0;
+  for (std::size_t t = 0; t < g.triangles.size(); ++t) {
+    const double c = glm::dot(impl.face_normal[t], s);
+    const std::size_t f = 2 * t + (c < 0.0 ? 1 : 0);
+    const double rho = g.triangle_reflectance[t];
+    const double w = c == 0.0 || rho <= 0.0 || !reaches[f] || (!g.triangle_glazing.empty() && g.triangle_glazing[t] >= 0)
+                         ? 0.0
+                         : weight(static_cast<std::uint32_t>(t));
+    if (!(w > 0.0)) continue;
+    const auto& tri = g.triangles[t];
+    const double area = 0.5 * glm::length(glm::cross(g.positions[tri[1]] - g.positions[tri[0]], g.positions[tri[2]] - g.positions[tri[0]]));
+    if (!(area > 0.0)) continue;
+    side.push_back(static_cast<std::uint32_t>(f));
+    density.push_back(std::abs(c) * rho * w);
+    total += area * density.back();
+    cdf.push_back(total);
+  }
+  if (side.empty() || !(total > 0.0)) return;
+  S.count = static_cast<std::size_t>(M);
+  S.side_pi_m_density.assign(2 * g.triangles.size(), 0.0);
+  const double pi_m_over_total = kPi * M / total;
+  for (std::size_t i = 0; i < side.size(); ++i) S.side_pi_m_density[side[i]] = pi_m_over_total * density[i];
+  constexpr double kA1 = 0.7548776662466927600, kA2 = 0.5698402909980532659;  // 1/p, 1/p² (p: plastic number)
+  const double x0 = unit_double(splitmix64(seed ^ 11)), x1 = unit_double(splitmix64(seed ^ 12)),
+               x2 = unit_double(splitmix64(seed ^ 13));
+  const std::size_t P = S.count * LitSamples::kPoolPerSample;
+  std::vector<std::uint32_t> side_of(P);
+  S.position.resize(P);
+  S.normal.resize(P);
+  for (std::size_t k = 0; k < P; ++k) {
+    const double u0 = (static_cast<double>(k) + x0) / static_cast<double>(P) * total;
+    const std::size_t i = std::min<std::size_t>(static_cast<std::size_t>(std::upper_bound(cdf.begin(), cdf.end(), u0) - cdf.begin()), side.size() - 1);
+    const std::uint32_t f = side_of[k] = side[i];
+    const auto& tri = g.triangles[f / 2];
+    // Kronecker along each gather's subset (k = 64 j + o), shifted per subset.
+    const auto j = static_cast<double>(k / LitSamples::kPoolPerSample), o = static_cast<double>(k % LitSamples::kPoolPerSample);
+    const double u1 = std::fmod(x1 + o * kA2 + j * kA1, 1.0), u2 = std::fmod(x2 + o * kA1 + j * kA2, 1.0);
+    const double su = std::sqrt(u1);
+    S.normal[k] = (f & 1u) ? -impl.face_normal[f / 2] : impl.face_normal[f / 2];
+    S.position[k] = (1.0 - su) * g.positions[tri[0]] + su * (1.0 - u2) * g.positions[tri[1]] + su * u2 * g.positions[tri[2]] + eps * S.normal[k];
+  }
+  std::vector<RTCRay> rays;
+  std::vector<std::uint32_t> owner;
+  std::vector<double> vis;
+  std::uint64_t traced = 0;
+  batch_disc_visibility(impl, S.position, s, b1, b2, cos_r, K, rays, owner, vis, traced);
+  S.reflected.resize(P);
+  S.pi_m_density.resize(P);
+  for (std::size_t k = 0; k < P; ++k) {
+    const std::uint32_t f = side_of[k];
+    S.reflected[k] = g.triangle_reflectance[f / 2] * E_vn_lx * glm::dot(S.normal[k], s) * vis[k];
+    S.pi_m_density[k] = S.side_pi_m_density[f];
+  }
+}
+
+// The cosine hits' balance-heuristic weights: L.direct[k] (E_d at hit k, after direct_at_hits) times
+// N a b / (N a b + π M p_A r⁴) where the lit samples could have produced the hit (LitSamples).
+template <class Hit>
+void weight_cosine_hits(const RayScene::Impl& impl, std::span<const Hit> hits, const LitSamples& S, const Vec3& o,
+                        const Vec3& n, double N, LitHits& L) {
+  if (S.count == 0) return;
+  for (std::size_t j = 0; j < L.index.size(); ++j) {
+    const std::size_t k = L.index[j];
+    if (L.direct[k] == 0.0) continue;
+    const std::uint32_t t = hits[k].triangle;
+    const double pi_m_pa = S.side_pi_m_density[2 * static_cast<std::size_t>(t & ~kBackFace) + ((t & kBackFace) ? 1 : 0)];
+    if (pi_m_pa == 0.0) continue;
+    const Vec3 fn = (t & kBackFace) ? -impl.face_normal[t & ~kBackFace] : impl.face_normal[t & ~kBackFace];
+    const Vec3 d = L.origins[j] - o;
+    const double a = glm::dot(n, d), b = -glm::dot(fn, d);
+    if (a <= 0.0 || b <= 0.0) continue;
+    const double r2 = glm::dot(d, d), nab = N * a * b;
+    L.direct[k] *= nab / (nab + pi_m_pa * r2 * r2);
+  }
+}
+
+// The lit samples' part of the once-reflected sun at (o, n) for a gather of N cosine rays: Σ_j g(y_j)
+// V(o, y_j) τ_panes over the gather's M samples (every 64th of the pool from `offset`, LitSamples), by
+// one batch of occlusion rays.
+double lit_sample_gather(const RayScene::Impl& impl, const LitSamples& S, std::uint64_t offset, const Vec3& o,
+                         const Vec3& n, double N, double eps, std::vector<RTCRay>& rays, std::vector<double>& value,
+                         std::uint64_t& traced) {
+  if (S.count == 0) return 0.0;
+  rays.clear();
+  value.clear();
+  for (std::size_t k = offset % LitSamples::kPoolPerSample; k < S.position.size(); k += LitSamples::kPoolPerSample) {
+    if (S.reflected[k] == 0.0) continue;
+    const Vec3 d = S.position[k] - o;
+    const double a = glm::dot(n, d), b = -glm::dot(S.normal[k], d);
+    if (a <= 0.0 || b <= 0.0) continue;
+    const double r2 = glm::dot(d, d), r = std::sqrt(r2), nab = N * a * b;
+    if (!(r > 2.0 * eps)) continue;
+    value.push_back(S.reflected[k] * a * b / (nab + S.pi_m_density[k] * r2 * r2));
+    rays.emplace_back();
+    set_ray(rays.back(), o, d / r, static_cast<float>(r - eps));
+  }
+  if (rays.empty()) return 0.0;
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  rtcOccluded1M(impl.scene, &ctx, rays.data(), static_cast<unsigned>(rays.size()), sizeof(RTCRay));
+  traced += rays.size();
+  double sum = 0.0;
+  for (std::size_t j = 0; j < rays.size(); ++j)
+    if (rays[j].tfar >= 0.0f) sum += impl.glass ? value[j] * impl.pane_transmittance(rays[j]) : value[j];
+  return sum;
+}
+
 // The row of each point (< points) in a transfer's traced gathers (−1: none; empty when there are none),
 // after checking that they fit this scene: InvalidArgument naming what does not.
 std::vector<std::int32_t> rows_of_points(const GatherHits& h, std::size_t points, const char* what, bool glazed,
@@ -296,6 +446,59 @@ std::vector<std::int32_t> rows_of_points(const GatherHits& h, std::size_t points
   for (std::uint32_t x : h.merged_side)
     if (x >= sides) fail("merge onto vertex side " + std::to_string(x) + ", not one of this scene's " + std::to_string(sides));
   return row;
+}
+
+}  // namespace
+
+namespace {
+
+// The face sides (2 t + back) the gathers can reach, for the lit samples (LitSamples): those hit by probe
+// rays (kProbeRaysPerPoint from each point, kProbeRaysPerSide from each vertex side; cosine-distributed,
+// a seed stream of their own) and two rings around them (the face sides that share a vertex side with a
+// marked one, twice: the vertex sides as in the interpolations, hit_side). The set excludes what no
+// gather sees (the sunlit outside of a room's walls and roof, which would take most samples otherwise)
+// and is independent of the gathers' own rays: the MIS sum stays unbiased whatever it misses (there the
+// cosine gather alone counts). A set taken from the gathers' own hits would not be: with few rays its
+// faces are those the rays happened to hit, and their weights would then take light off those hits that
+// the lit samples, confined to the same faces, do not give back (−88 % at 64 rays in the closed-form test).
+constexpr int kProbeRaysPerPoint = 32, kProbeRaysPerSide = 4;
+constexpr std::uint64_t kStreamProbe = kStreamSunGather + 48;
+
+std::vector<std::uint8_t> reached_sides(const RayScene::Impl& impl, const std::vector<Vec3>& point_origin,
+                                        const std::vector<Vec3>& point_normal, const std::vector<Vec3>& side_origin,
+                                        const std::vector<Vec3>& side_normal, std::uint64_t seed,
+                                        tbb::task_arena& arena) {
+  const auto& g = impl.geometry;
+  const std::size_t T = g.triangles.size(), V = g.positions.size();
+  std::vector<std::atomic<std::uint8_t>> hit(2 * T);
+  for (auto& h : hit) h.store(0, std::memory_order_relaxed);
+  const std::size_t P = point_origin.size(), n = P + side_origin.size();
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 16), [&](const tbb::blocked_range<std::size_t>& r) {
+      std::vector<Vec3> dirs;
+      std::vector<RTCRayHit> hits;
+      for (std::size_t i = r.begin(); i != r.end(); ++i) {
+        const bool point = i < P;
+        gather_hits(impl, point ? point_origin[i] : side_origin[i - P], point ? point_normal[i] : side_normal[i - P],
+                    point ? kProbeRaysPerPoint : kProbeRaysPerSide, point_seed(seed, kStreamProbe, i), dirs, hits,
+                    [&](std::uint32_t tri, float, float, float) {
+                      hit[2 * static_cast<std::size_t>(tri & ~kBackFace) + ((tri & kBackFace) ? 1 : 0)].store(1, std::memory_order_relaxed);
+                    });
+      }
+    });
+  });
+  std::vector<std::uint8_t> sides(2 * T);
+  for (std::size_t f = 0; f < sides.size(); ++f) sides[f] = hit[f].load(std::memory_order_relaxed);
+  std::vector<std::uint8_t> vertex_side(2 * V);
+  for (int ring = 0; ring < 2; ++ring) {
+    for (std::size_t f = 0; f < sides.size(); ++f)
+      if (sides[f])
+        for (std::uint32_t x : g.triangles[f / 2]) vertex_side[hit_side(impl, static_cast<std::uint32_t>(f / 2), f % 2 == 0, x)] = 1;
+    for (std::size_t f = 0; f < sides.size(); ++f)
+      for (std::uint32_t x : g.triangles[f / 2])
+        if (vertex_side[hit_side(impl, static_cast<std::uint32_t>(f / 2), f % 2 == 0, x)]) sides[f] = 1;
+  }
+  return sides;
 }
 
 }  // namespace
@@ -467,6 +670,7 @@ SunBounceGather::SunBounceGather(const RayScene& scene, std::span<const SamplePo
       });
     }
   });
+  m_reached_sides = reached_sides(impl, m_point_origin, m_point_normal, m_vertex_origin, m_vertex_normal, seed, arena);
   if (bounces < 2) {
     m_shared = GatherHits();  // no vertex sides
     return;
@@ -617,6 +821,7 @@ void SunBounceGather::evaluate(const Vec3& s, double E_vn_lx, double radius_rad,
                                std::span<double> out) const {
   check_sun(s, radius_rad, settings);
   require_in_range("E_vn [lx]", E_vn_lx, 0.0, 1e6, "lx");
+  require_in_range("lit area samples", settings.lit_area_samples, 0, 65536);
   if (out.size() != points()) throw InvalidArgument("SunBounceGather::evaluate: output size must equal the point count");
   std::fill(out.begin(), out.end(), 0.0);
   if (s.z <= 0.0 || E_vn_lx == 0.0 || m_bounces == 0) return;
@@ -670,7 +875,9 @@ void SunBounceGather::evaluate(const Vec3& s, double E_vn_lx, double radius_rad,
     for (int pass = 0; pass < 2; ++pass) {
       for (std::size_t t = 0; t < g.triangles.size(); ++t) {
         const auto& tri = g.triangles[t];
-        if (lit[tri[0]] || lit[tri[1]] || lit[tri[2]]) maybe_lit[t] = 1;
+        // pass 0: 1 + the number of sunlit vertices (the lit samples' weights); pass 1: 1 in the rings.
+        const int n = lit[tri[0]] + lit[tri[1]] + lit[tri[2]];
+        if (n > 0 && maybe_lit[t] == 0) maybe_lit[t] = static_cast<std::uint8_t>(pass == 0 ? 1 + n : 1);
       }
       if (pass == 1) break;
       for (std::size_t t = 0; t < g.triangles.size(); ++t)
@@ -680,9 +887,17 @@ void SunBounceGather::evaluate(const Vec3& s, double E_vn_lx, double radius_rad,
     }
   }
   auto may_be_lit = [&](std::uint32_t tri) { return maybe_lit.empty() || maybe_lit[tri] != 0; };
+  // The lit samples' relative density per triangle: (1 + 2 × its sunlit vertices) / 7 (1 without culling),
+  // so that most samples land where the sun is, and the ring triangles keep some (partly lit ones too).
+  auto lit_weight = [&](std::uint32_t tri) { return maybe_lit.empty() ? 1.0 : maybe_lit[tri] == 0 ? 0.0 : (2.0 * maybe_lit[tri] - 1.0) / 7.0; };
   // The other side of translucent hits only (no shadow rays for the others).
   auto may_be_lit_through = [&](std::uint32_t tri) { return g.diffuse_transmittance(tri) > 0.0 && may_be_lit(tri); };
-
+  // The frame's lit samples (SunSettings::lit_area_samples), gathered with the cosine hits by MIS.
+  LitSamples lit;
+  arena.execute([&] {
+    lit_samples(impl, m_reached_sides, s, E_vn_lx, eps, b1, b2, cos_r, settings.disc_samples,
+                settings.lit_area_samples, point_seed(m_seed, kStreamSunGather + 32, 0), lit_weight, lit);
+  });
   arena.execute([&] {
     if (m_bounces >= 2) {
       // E_1 at the vertices.
@@ -702,6 +917,8 @@ void SunBounceGather::evaluate(const Vec3& s, double E_vn_lx, double radius_rad,
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 64), [&](const tbb::blocked_range<std::size_t>& r) {
         LitHits lit_hits, lit_through;
         std::vector<SurfaceHit> other;
+        std::vector<RTCRay> area_rays;
+        std::vector<double> area_value;
         std::uint64_t traced = 0;
         for (std::size_t v = r.begin(); v != r.end(); ++v) {
           double sum = 0.0;
@@ -712,6 +929,7 @@ void SunBounceGather::evaluate(const Vec3& s, double E_vn_lx, double radius_rad,
             sum = m_vertex_rows.dot(v, e_direct);
           } else {
             direct_at_hits(impl, hits, s, E_vn_lx, eps, b1, b2, cos_r, settings.disc_samples, may_be_lit, lit_hits, traced);
+            weight_cosine_hits(impl, hits, lit, m_vertex_origin[v], m_vertex_normal[v], 1.0 / m_inv_vertex_rays[v], lit_hits);
             for (std::size_t k = 0; k < hits.size(); ++k) sum += vertex_weight(hits[k], tau, k) * lit_hits.direct[k];
             if (translucent) {
               direct_at_hits(impl, std::span<const SurfaceHit>(other), s, E_vn_lx, eps, b1, b2, cos_r, settings.disc_samples,
@@ -720,6 +938,9 @@ void SunBounceGather::evaluate(const Vec3& s, double E_vn_lx, double radius_rad,
             }
           }
           e_prev[v] = sum * m_inv_vertex_rays[v];
+          if (settings.exact_vertex_hits)
+            e_prev[v] += lit_sample_gather(impl, lit, splitmix64(v), m_vertex_origin[v], m_vertex_normal[v], 1.0 / m_inv_vertex_rays[v],
+                                           eps, area_rays, area_value, traced);
           e_ind[v] = e_prev[v];
         }
       });
@@ -737,6 +958,8 @@ void SunBounceGather::evaluate(const Vec3& s, double E_vn_lx, double radius_rad,
       std::uint64_t traced = 0;
       std::vector<SurfaceHit> retraced;
       std::vector<float> retraced_tau;
+      std::vector<RTCRay> area_rays;
+      std::vector<double> area_value;
       std::vector<Vec3> dirs;
       std::vector<RTCRayHit> rtc_hits;
       for (std::size_t p = r.begin(); p != r.end(); ++p) {
@@ -761,6 +984,7 @@ void SunBounceGather::evaluate(const Vec3& s, double E_vn_lx, double radius_rad,
           if (impl.glass) tau = retraced_tau.data();
         }
         direct_at_hits(impl, hits, s, E_vn_lx, eps, b1, b2, cos_r, settings.disc_samples, may_be_lit, lit_hits, traced);
+        weight_cosine_hits(impl, hits, lit, m_point_origin[p], m_point_normal[p], m_rays, lit_hits);
         if (translucent) {
           flipped(hits, other);
           direct_at_hits(impl, std::span<const SurfaceHit>(other), s, E_vn_lx, eps, b1, b2, cos_r, settings.disc_samples,
@@ -780,7 +1004,8 @@ void SunBounceGather::evaluate(const Vec3& s, double E_vn_lx, double radius_rad,
             sum += g.diffuse_transmittance(tri) * panes * e_other;
           }
         }
-        out[p] = sum * inv_n;
+        out[p] = sum * inv_n +
+                 lit_sample_gather(impl, lit, splitmix64(p ^ 0x9e37ull), m_point_origin[p], m_point_normal[p], m_rays, eps, area_rays, area_value, traced);
       }
     });
   });

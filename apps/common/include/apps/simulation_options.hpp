@@ -25,7 +25,7 @@ struct SimulationOptions {
   double max_edge_angle_deg = 10.0;
   std::string far_vertex_rays = "fewer";  ///< --far-vertex-rays fewer|all (StudySettings::far_vertex_ray_falloff)  ///< --max-edge-angle (StudySettings::max_edge_angle_rad, in degrees)
 
-  /// --bands, --rays, --bounce-rays, --bounces, --max-edge, --max-edge-angle, --sun-disc-samples, --sun-bounce-rays,
+  /// --bands, --rays, --bounce-rays, --bounces, --max-edge, --max-edge-angle, --sun-disc-samples, --sun-bounce-rays, --sun-bounce-lit-samples,
   /// --sky-basis, --sky-patches, --sky-patch-depth, --sky-patch-rays, --bounce-sky-patches,
   /// --sh-error-target, --threads, --seed.
   void add_to(CLI::App& app);

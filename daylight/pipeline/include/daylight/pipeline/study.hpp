@@ -53,6 +53,10 @@ struct StudySettings {
   int sun_disc_samples = 1;   ///< visibility rays over the sun's disc (penumbra), [1, 256]
   int sun_bounce_rays = 4096; ///< gather rays per sensor for the sun's interreflected part, [16, 65536]; low suns need
                               ///< many (sidelit room, sun 15°: 256 rays 5.0 % mean error, 4096 rays 1.2 %)
+  /// points on the sunlit surfaces per gather (each sensor's and each bounce-mesh vertex side's) whose reflected
+  /// sun is combined with the gather's rays by multiple importance sampling (dl::SunSettings::lit_area_samples),
+  /// [0, 65536]; 0 = the rays alone
+  int sun_bounce_lit_samples = 64;
   int threads = 0;            ///< 0 = all hardware threads
   std::uint64_t seed = 1;
   /// The sky basis of the numbers (dl::SkyBasisMode, sky_basis.hpp): auto = SH where its error bound is

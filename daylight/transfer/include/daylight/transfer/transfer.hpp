@@ -385,6 +385,13 @@ struct SunSettings {
   /// vertex). Exact unless a sun spot is so small that it touches no vertex and no triangle within two
   /// rings of one (on the 0.5 m bounce mesh: spots under ~0.5 m), whose reflected light is then missed.
   bool cull_unlit_triangles = true;
+  /// SunBounceGather: points drawn each frame over the sunlit surfaces (by reflected power ρ E_vn cos,
+  /// stratified) that every point, and with exact_vertex_hits every vertex side, also connects to by an
+  /// occlusion ray; their once-reflected sun is combined with the cosine gather's by multiple importance
+  /// sampling (balance heuristic, Veach & Guibas 1995). Lowers the noise where a sun patch covers a small
+  /// solid angle (measured in references/transfer_accuracy.md); costs points × samples + vertex sides ×
+  /// samples rays per frame. 0 = the cosine gather alone. [0, 65536]
+  int lit_area_samples = 64;
 };
 
 /// Fraction of the sun's disc (centre unit_sun_direction, angular radius [rad], [0, 0.1]) visible from
@@ -420,12 +427,20 @@ void sun_visibility_by_group(const RayScene& scene, std::span<const SamplePoint>
 ///      from the hit triangle's vertices; E_ind = Σ_j E_j (k − 1 bounces);
 ///   3. at each point E_sun,ir = (1/N) Σ_hits ρ_h [E_d(h) + E_ind(h)] — the first bounce with an exact
 ///      shadow ray per stored hit (sharp sun patches), later bounces from the vertices.
-/// (Cosine-weighted estimator of E = ∫ L cos dω with the hit's radiance L = ρ E/π.) Cost per frame:
-/// stored point hits + stored vertex hits shadow rays (exact_vertex_hits) or + vertices, and (k − 2) ×
-/// sparse-row entries multiply-adds (the vertex sides' hits merged per side they interpolate from, built
-/// once: at most 3 per hit, 6 on translucent surfaces; equal to the per-hit sums to rounding).
+/// (Cosine-weighted estimator of E = ∫ L cos dω with the hit's radiance L = ρ E/π.) The once-reflected
+/// sun of steps 1 (exact_vertex_hits) and 3 also takes SunSettings::lit_area_samples points drawn each
+/// frame over the sunlit surfaces the gathers reach, each connected by an occlusion ray, combined with the
+/// cosine hits by multiple importance sampling (balance heuristic): where a sun patch covers a small solid
+/// angle — a low sun through a window seen from the back of the room — the cosine rays meet it a few
+/// times, the lit samples always (side-lit room, 15° sun, over 8 seeds: 1.2 % → 0.66 % mean error; sun.cpp
+/// gives the estimator). Cost per frame: stored point hits + stored vertex hits shadow rays
+/// (exact_vertex_hits) or + vertices, (points + vertex sides) × lit_area_samples occlusion rays and 64 ×
+/// lit_area_samples shadow rays, and (k − 2) × sparse-row entries multiply-adds (the vertex sides' hits
+/// merged per side they interpolate from, built once: at most 3 per hit, 6 on translucent surfaces; equal
+/// to the per-hit sums to rounding).
 /// Memory: 12 bytes per stored hit (triangle and barycentrics; 16 in a glazed scene, with τ of the panes on
-/// the way), 12 per sparse-row entry, ~60 per vertex side and 24 per triangle (its faces' slots); the
+/// the way), 12 per sparse-row entry, ~60 per vertex side and 26 per triangle (its faces' slots, and which
+/// faces the gathers reach: found once by 32 probe rays per point and 4 per vertex side); the
 /// points' own hits only up to 256 MB (kPointHitMemoryLimitBytes; beyond, each frame traces them again, the
 /// transfer's hits of a point being kept either way: the same numbers). Rows of the traced gathers that no
 /// computed side uses are dropped once they are over a tenth of its hits. bounces = 0 gives 0.
@@ -501,6 +516,7 @@ class SunBounceGather {
   };
   SparseRows vertex_rows() const;
   SparseRows m_vertex_rows;  // per slot: Σ ρ τ_panes (and τ_d τ_panes of the other side) over its stored hits
+  std::vector<std::uint8_t> m_reached_sides;  // per face side 2 t + back: a stored hit (or a retraced one) lands there
   std::vector<Vec3> m_cull_normal;  // per scene vertex, area-weighted (culling test)
   std::vector<Vec3> m_cull_origin;  // per scene vertex, a step into its triangles (culling test)
   double m_cull_eps = 0.0;
