@@ -7,8 +7,8 @@
 //      (references/scenes; 8,640 sensors) with sensor subsets; hours = January, the first half year, the year;
 //   3. the direct sun: exact visibility rays per hour versus a table of visibility over the sun's annual
 //      path (declination × hour angle, bilinear), time and error against the rays;
-//   4. the sun's interreflection: sky patches (default) versus the per-hour gather (the study's method)
-//      versus none — time and the difference of the hourly values;
+//   4. the sun's interreflection: sky patches (default) versus the per-hour gather (the study's method; with
+//      and without its lit samples) versus none — time and the difference of the hourly values;
 //   5. with --reference PATHS: hourly illuminance against the brute-force path tracer under the same Perez
 //      skies at a stratified sample of hours (overcast, clear, low sun; 18 each), per stratum;
 //   6. LM-83 blinds on the corner room (two windows): no blinds, one group of all openings, two aperture
@@ -295,25 +295,37 @@ void section_sun_table(const apps::WeatherData& w, const Scene& room) {
 
 void section_sun_bounce(const apps::WeatherData& w, const Scene& room) {
   std::printf("\n## 4. The sun's interreflected light: sky patches vs per-hour gather vs none (room, full year)\n\n");
-  AnnualInput in = year_input(w, room);
-  std::map<SunBounceMethod, AnnualResult> res;
-  std::map<SunBounceMethod, double> cpu;
-  for (SunBounceMethod m : {SunBounceMethod::Patches, SunBounceMethod::Gather, SunBounceMethod::None}) {
-    in.annual.sun_bounce = m;
+  const AnnualInput base = year_input(w, room);
+  struct Method {
+    std::string label;
+    SunBounceMethod method;
+    int lit_samples;  // the gather's lit samples (StudySettings::sun_bounce_lit_samples)
+  };
+  const int lit = StudySettings{}.sun_bounce_lit_samples;
+  const std::vector<Method> methods = {{"patches", SunBounceMethod::Patches, lit},
+                                       {"gather", SunBounceMethod::Gather, lit},
+                                       {"gather, its rays alone (lit samples 0)", SunBounceMethod::Gather, 0},
+                                       {"none", SunBounceMethod::None, lit}};
+  std::vector<AnnualResult> res;
+  std::vector<double> cpu;
+  for (const Method& m : methods) {
+    AnnualInput in = base;
+    in.annual.sun_bounce = m.method;
+    in.settings.sun_bounce_lit_samples = m.lit_samples;
     const double c0 = cpu_s();
-    res[m] = run_annual(in);
-    cpu[m] = cpu_s() - c0;
+    res.push_back(run_annual(in));
+    cpu.push_back(cpu_s() - c0);
   }
-  const auto& g = res[SunBounceMethod::Gather];
-  const auto& none = res[SunBounceMethod::None];
+  const auto& g = res[1];
+  const auto& none = res[3];
   std::printf("| method | total CPU [s] | sun interreflection CPU [s] | mean E_sun,ir [lx] | mean abs. diff. of E "
               "vs gather [%% of mean E] | sDA [%%] | ASE [%%] |\n|---|---:|---:|---:|---:|---:|---:|\n");
-  for (SunBounceMethod m : {SunBounceMethod::Patches, SunBounceMethod::Gather, SunBounceMethod::None}) {
-    const auto& r = res[m];
+  for (std::size_t j = 0; j < methods.size(); ++j) {
+    const auto& r = res[j];
     double d = 0.0, e = 0.0, ir = 0.0;
     std::size_t cnt = 0;
     for (std::size_t h = 0; h < r.hours; ++h) {
-      if (!in.hours[h].occupied || r.hour_info[h].sun_normal_lx <= 0.0) continue;
+      if (!base.hours[h].occupied || r.hour_info[h].sun_normal_lx <= 0.0) continue;
       for (std::size_t i = 0; i < r.points; ++i) {
         const std::size_t k = h * r.points + i;
         const double x = r.illuminance_lx[k], xg = g.illuminance_lx[k], x0 = none.illuminance_lx[k];
@@ -323,11 +335,13 @@ void section_sun_bounce(const apps::WeatherData& w, const Scene& room) {
         ++cnt;
       }
     }
-    std::printf("| %s | %.2f | %.3f | %.1f | %.2f | %.1f | %.1f |\n", to_string(m).c_str(), cpu[m], r.timings.sun_bounce_cpu_s,
-                ir / static_cast<double>(cnt), 100.0 * d / e, r.area_metrics.sda_pct, r.area_metrics.ase_pct);
+    std::printf("| %s | %.2f | %.3f | %.1f | %.2f | %.1f | %.1f |\n", methods[j].label.c_str(), cpu[j],
+                r.timings.sun_bounce_cpu_s, ir / static_cast<double>(cnt), 100.0 * d / e, r.area_metrics.sda_pct,
+                r.area_metrics.ase_pct);
   }
-  std::printf("\n(occupied hours with a sun; the gather is the study's method with %d rays per sensor.)\n",
-              StudySettings{}.sun_bounce_rays);
+  std::printf("\n(occupied hours with a sun; the gather is the study's method with %d rays per sensor and %d lit "
+              "samples per gather.)\n",
+              StudySettings{}.sun_bounce_rays, lit);
 }
 
 void section_reference(const apps::WeatherData& w, const Scene& room, int paths) {

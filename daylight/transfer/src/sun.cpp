@@ -279,16 +279,20 @@ void direct_at_hits(const RayScene::Impl& impl, std::span<const Hit> hits, const
 // alone, so the sum is unbiased for the cosine gather's own estimate, even where the vertices' rays start
 // over the vertex's support and the lit samples connect to the vertex origin: the two differ only near
 // the vertex, where the cosine weight is ~1.
-// The samples come from a pool of P = 64 M per frame (stratified in the power CDF: u₀ = (k + ξ₀)/P),
-// whose sun visibility one batch of P shadow rays decides. Each gather takes every 64th from its own
-// offset: again a stratified sample of p_A, with the point in the face from a Kronecker sequence along
-// the subset (plastic-number constants [Roberts 2018, "The unreasonable effectiveness of quasirandom
-// sequences"], shifted per subset; square-root warp). The gathers' errors stay independent of each
-// other: one set shared by all would give every vertex the same error, which the sensors' gathers would
-// not average out (measured on the side-lit room: one shared set of 64 moved its mean by several %).
+// The samples come from a pool of P = 64 M per frame (fewer per sample for M > 16384: P ≤ 2²⁰),
+// stratified in the power CDF (u₀ = (k + ξ₀)/P), whose sun visibility one batch of P shadow rays decides.
+// Each gather takes every 64th from its own offset (a hash of its index): again a stratified sample of
+// p_A, with the point in the face from a Kronecker sequence along the subset (plastic-number constants
+// [Roberts 2018, "The unreasonable effectiveness of quasirandom sequences"], shifted per subset;
+// square-root warp). So the vertices' errors are spread over 64 subsets instead of being one: a set
+// shared by all would give every vertex the same error, which the sensors' gathers would not average out
+// (measured on the side-lit room: one shared set of 64 moved its mean by several %); the mean over many
+// gathers has the error of the whole pool.
 struct LitSamples {
-  static constexpr std::size_t kPoolPerSample = 64;
+  // Pool P = stride × M: stride 64, less for M > 16384 (P ≤ 2²⁰, ~70 MB).
+  static constexpr std::size_t kMaxStride = 64, kMaxPool = std::size_t{1} << 20;
   std::size_t count = 0;              // M per gather (0: none)
+  std::size_t stride = 1;             // a gather's samples: every stride-th of the pool
   std::vector<Vec3> position;         // the pool, lifted by ε along the lit side's normal
   std::vector<Vec3> normal;           // unit normal of the lit side
   std::vector<double> reflected;      // ρ E_d(y) = ρ E_vn c V_sun [lx], 0 in shadow
@@ -332,7 +336,8 @@ void lit_samples(const RayScene::Impl& impl, const std::vector<std::uint8_t>& re
   constexpr double kA1 = 0.7548776662466927600, kA2 = 0.5698402909980532659;  // 1/p, 1/p² (p: plastic number)
   const double x0 = unit_double(splitmix64(seed ^ 11)), x1 = unit_double(splitmix64(seed ^ 12)),
                x2 = unit_double(splitmix64(seed ^ 13));
-  const std::size_t P = S.count * LitSamples::kPoolPerSample;
+  S.stride = std::clamp<std::size_t>(LitSamples::kMaxPool / S.count, 1, LitSamples::kMaxStride);
+  const std::size_t P = S.count * S.stride;
   std::vector<std::uint32_t> side_of(P);
   S.position.resize(P);
   S.normal.resize(P);
@@ -341,8 +346,8 @@ void lit_samples(const RayScene::Impl& impl, const std::vector<std::uint8_t>& re
     const std::size_t i = std::min<std::size_t>(static_cast<std::size_t>(std::upper_bound(cdf.begin(), cdf.end(), u0) - cdf.begin()), side.size() - 1);
     const std::uint32_t f = side_of[k] = side[i];
     const auto& tri = g.triangles[f / 2];
-    // Kronecker along each gather's subset (k = 64 j + o), shifted per subset.
-    const auto j = static_cast<double>(k / LitSamples::kPoolPerSample), o = static_cast<double>(k % LitSamples::kPoolPerSample);
+    // Kronecker along each gather's subset (k = stride j + o), shifted per subset.
+    const auto j = static_cast<double>(k / S.stride), o = static_cast<double>(k % S.stride);
     const double u1 = std::fmod(x1 + o * kA2 + j * kA1, 1.0), u2 = std::fmod(x2 + o * kA1 + j * kA2, 1.0);
     const double su = std::sqrt(u1);
     S.normal[k] = (f & 1u) ? -impl.face_normal[f / 2] : impl.face_normal[f / 2];
@@ -384,7 +389,7 @@ void weight_cosine_hits(const RayScene::Impl& impl, std::span<const Hit> hits, c
 }
 
 // The lit samples' part of the once-reflected sun at (o, n) for a gather of N cosine rays: Σ_j g(y_j)
-// V(o, y_j) τ_panes over the gather's M samples (every 64th of the pool from `offset`, LitSamples), by
+// V(o, y_j) τ_panes over the gather's M samples (every stride-th of the pool from `offset`, LitSamples), by
 // one batch of occlusion rays.
 double lit_sample_gather(const RayScene::Impl& impl, const LitSamples& S, std::uint64_t offset, const Vec3& o,
                          const Vec3& n, double N, double eps, std::vector<RTCRay>& rays, std::vector<double>& value,
@@ -392,7 +397,7 @@ double lit_sample_gather(const RayScene::Impl& impl, const LitSamples& S, std::u
   if (S.count == 0) return 0.0;
   rays.clear();
   value.clear();
-  for (std::size_t k = offset % LitSamples::kPoolPerSample; k < S.position.size(); k += LitSamples::kPoolPerSample) {
+  for (std::size_t k = offset % S.stride; k < S.position.size(); k += S.stride) {
     if (S.reflected[k] == 0.0) continue;
     const Vec3 d = S.position[k] - o;
     const double a = glm::dot(n, d), b = -glm::dot(S.normal[k], d);

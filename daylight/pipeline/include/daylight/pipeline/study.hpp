@@ -51,8 +51,10 @@ struct StudySettings {
   /// 1e-4: 131,648 → 64,978 → 50,148 sides, 457 → 329 → 307 MB, mean illuminance −0.05 % / −0.34 %
   double side_importance = 1e-5;
   int sun_disc_samples = 1;   ///< visibility rays over the sun's disc (penumbra), [1, 256]
-  int sun_bounce_rays = 4096; ///< gather rays per sensor for the sun's interreflected part, [16, 65536]; low suns need
-                              ///< many (sidelit room, sun 15°: 256 rays 5.0 % mean error, 4096 rays 1.2 %)
+  /// gather rays per sensor for the sun's interreflected part, [16, 65536]; low suns need many (side-lit room,
+  /// sun 15°, references/accuracy/accuracy.md §5: 256 rays 1.2–1.5 % mean error, 4096 rays 0.6–0.7 %; without
+  /// the lit samples 4.8–6.4 % and 0.75–0.98 %)
+  int sun_bounce_rays = 4096;
   /// points on the sunlit surfaces per gather (each sensor's and each bounce-mesh vertex side's) whose reflected
   /// sun is combined with the gather's rays by multiple importance sampling (dl::SunSettings::lit_area_samples),
   /// [0, 65536]; 0 = the rays alone
