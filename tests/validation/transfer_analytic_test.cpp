@@ -267,8 +267,10 @@ TEST(TransferAnalytic, LitSamplesGatherASmallSunPatchInClosedForm) {
   // the sun lights exactly the floor square under the opening (E_d = E_vn; the walls are parallel to the
   // sun, everything else is in shade). With one bounce, a point facing the floor at height h receives
   // E = ρ E_vn F (F: configuration factor to the lit square, closed form). The patch covers 1–4 % of the
-  // points' projected hemispheres: 64 cosine rays see it 1–3 times (errors of tens of %), the lit samples
-  // combined with them by MIS (SunSettings::lit_area_samples) get within 3 %, and many of both within 0.5 %.
+  // points' projected hemispheres: 64 cosine rays see it 1–3 times (a single seed's error 46 % RMS); with
+  // 1024 lit samples combined with them by MIS (SunSettings::lit_area_samples) it is a few % (the area
+  // technique's own noise: f/p_A follows cos cos / r² over the patch, a pool shared by all points cannot), the
+  // mean of 16 seeds within 3 %, and many of both within 0.5 %.
   dl::SceneGeometry g;
   add_open_box_inward(g, 4, 4, 3, 0.0);
   for (std::size_t t = 0; t < 2; ++t) g.triangle_reflectance[t] = 0.5;  // the floor (the walls black)
@@ -285,8 +287,8 @@ TEST(TransferAnalytic, LitSamplesGatherASmallSunPatchInClosedForm) {
                                          {{2.4, 0.3, 0.6}, {0, 0, -1}}};
   const Vec3 sun{0.0, 0.0, 1.0};
   const double E_vn = 100000.0, rho = 0.5;
-  auto relative_errors = [&](int rays, int lit_samples) {
-    const dl::SunBounceGather gather(scene, pts, rays, 7, 0, /*bounces=*/1);
+  auto relative_errors = [&](int rays, int lit_samples, std::uint64_t seed = 7) {
+    const dl::SunBounceGather gather(scene, pts, rays, seed, 0, /*bounces=*/1);
     dl::SunSettings ss;
     ss.lit_area_samples = lit_samples;
     std::vector<double> ir(pts.size());
@@ -299,15 +301,25 @@ TEST(TransferAnalytic, LitSamplesGatherASmallSunPatchInClosedForm) {
     }
     return err;
   };
-  const auto mis = relative_errors(64, 256), cosine = relative_errors(64, 0), many = relative_errors(65536, 4096);
-  double mis_rms = 0.0, cosine_rms = 0.0;
-  for (std::size_t p = 0; p < pts.size(); ++p) {
-    EXPECT_LT(std::abs(mis[p]), 0.03) << p;
-    EXPECT_LT(std::abs(many[p]), 0.005) << p;
-    mis_rms += mis[p] * mis[p];
-    cosine_rms += cosine[p] * cosine[p];
+  constexpr int kSeeds = 16;
+  std::vector<double> mean(pts.size(), 0.0);
+  double mis_rms = 0.0, cosine_rms = 0.0;  // single seeds' errors, over seeds and points
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    const auto mis = relative_errors(64, 1024, static_cast<std::uint64_t>(seed));
+    const auto cosine = relative_errors(64, 0, static_cast<std::uint64_t>(seed));
+    for (std::size_t p = 0; p < pts.size(); ++p) {
+      mean[p] += mis[p] / kSeeds;
+      mis_rms += mis[p] * mis[p];
+      cosine_rms += cosine[p] * cosine[p];
+    }
   }
-  EXPECT_GT(cosine_rms, 25.0 * mis_rms);  // the MIS estimate at least 5 × closer (RMS)
+  const auto many = relative_errors(65536, 4096);
+  for (std::size_t p = 0; p < pts.size(); ++p) {
+    EXPECT_LT(std::abs(mean[p]), 0.03) << p;
+    EXPECT_LT(std::abs(many[p]), 0.005) << p;
+  }
+  EXPECT_GT(cosine_rms, 16.0 * mis_rms);  // a single seed's MIS estimate at least 4 × closer (RMS; measured 8.7 ×)
+
   // Out of range: InvalidArgument.
   const dl::SunBounceGather gather(scene, pts, 64, 7, 0, 1);
   dl::SunSettings bad;
@@ -316,6 +328,57 @@ TEST(TransferAnalytic, LitSamplesGatherASmallSunPatchInClosedForm) {
   EXPECT_THROW(gather.evaluate(sun, E_vn, 0.00465, bad, ir), dl::InvalidArgument);
   bad.lit_area_samples = 65537;
   EXPECT_THROW(gather.evaluate(sun, E_vn, 0.00465, bad, ir), dl::InvalidArgument);
+}
+
+TEST(TransferAnalytic, LitSamplesAtTheVerticesKeepTheCosineGathersExpectation) {
+  // The vertex sides' lit samples (exact_vertex_hits): the same roof-light room under a zenith sun, every
+  // surface ρ = 0.5, a coarse 0.5 m mesh, two bounces. Points on the floor facing up see only the ceiling and
+  // walls, which the sun does not reach: their light is the vertices' once-reflected sun E_1 alone,
+  // interpolated at their hits. The vertices' gathers start over their supports (ray_scene_impl.hpp), so the
+  // lit samples must estimate that support average too: 64 rays + 64 lit samples per vertex, averaged over
+  // 16 seeds, against 32768 rays alone (the same model without the lit samples), within 3 % (measured: −1.6 …
+  // +0.6 %, the mean's own noise ~0.5 %, the reference's ~0.5 %; a lost or doubled part is tens of %), and a
+  // single seed's error well below 64 rays' (RMS 1.9 % against 8.5 %).
+  dl::SceneGeometry g;
+  add_open_box_inward(g, 4, 4, 3, 0.5);
+  auto ceiling = [&](double x0, double x1, double y0, double y1) {
+    add_quad(g, {x0, y0, 3}, {x0, y1, 3}, {x1, y1, 3}, {x1, y0, 3}, 0.5);
+  };
+  ceiling(0, 4, 0, 1.5);
+  ceiling(0, 4, 2.5, 4);
+  ceiling(0, 1.5, 1.5, 2.5);
+  ceiling(2.5, 4, 1.5, 2.5);
+  const dl::RayScene scene(dl::refine_geometry(g, 0.5));
+  const std::vector<dl::SamplePoint> pts{{{0.3, 0.3, 0.001}, {0, 0, 1}}, {{3.6, 0.5, 0.001}, {0, 0, 1}},
+                                         {{0.5, 3.5, 0.001}, {0, 0, 1}}, {{3.7, 3.7, 0.001}, {0, 0, 1}},
+                                         {{2.0, 0.4, 0.001}, {0, 0, 1}}};
+  const Vec3 sun{0.0, 0.0, 1.0};
+  auto run = [&](int vertex_rays, int lit_samples, std::uint64_t seed) {
+    const dl::SunBounceGather gather(scene, pts, 4096, seed, 0, /*bounces=*/2, vertex_rays);
+    dl::SunSettings ss;
+    ss.lit_area_samples = lit_samples;
+    std::vector<double> ir(pts.size());
+    gather.evaluate(sun, 100000.0, 0.00465, ss, ir);
+    return ir;
+  };
+  const auto reference = run(32768, 0, 99);
+  std::vector<double> mean(pts.size(), 0.0);
+  double rms_mis = 0.0, rms_rays = 0.0;  // single seeds' relative deviations from the reference
+  constexpr int kSeeds = 16;
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    const auto mis = run(64, 64, static_cast<std::uint64_t>(seed)), rays = run(64, 0, static_cast<std::uint64_t>(seed));
+    for (std::size_t p = 0; p < pts.size(); ++p) {
+      mean[p] += mis[p] / kSeeds;
+      rms_mis += std::pow(mis[p] / reference[p] - 1.0, 2);
+      rms_rays += std::pow(rays[p] / reference[p] - 1.0, 2);
+    }
+  }
+  for (std::size_t p = 0; p < pts.size(); ++p) {
+    EXPECT_GT(reference[p], 10.0) << p;  // lit by the vertices alone
+    EXPECT_NEAR(mean[p], reference[p], 0.03 * reference[p]) << p;
+  }
+  // The point of the lit samples: a single seed's error (RMS over seeds and points) well below the rays'.
+  EXPECT_LT(std::sqrt(rms_mis), 0.6 * std::sqrt(rms_rays));
 }
 
 TEST(TransferAnalytic, SunInterreflectionRetracedBeyondTheMemoryLimitIsIdentical) {

@@ -16,6 +16,8 @@ namespace dl {
 namespace {
 
 constexpr std::uint64_t kStreamSunGather = 3;
+// The lit samples' subsets of points and vertex sides (their pool offsets, the sides' support origins).
+constexpr std::uint64_t kStreamLitPoints = kStreamSunGather + 33, kStreamLitSides = kStreamSunGather + 34;
 // Stored hits: the top bit of the triangle index marks a hit on the back face (two-sided surfaces).
 constexpr std::uint32_t kBackFace = StoredHit::kBackFace;
 
@@ -267,23 +269,29 @@ void direct_at_hits(const RayScene::Impl& impl, std::span<const Hit> hits, const
 // The lit-area technique of the once-reflected sun (SunSettings::lit_area_samples), combined with the
 // cosine gather by the balance heuristic [Veach & Guibas 1995, "Optimally combining sampling techniques
 // for Monte Carlo rendering", eq. 6]. Its M points y per gather lie on the face sides that face the sun
-// and that the stored hits reach (a gather can see nothing else), with the area density
-// p_A = c ρ w / Σ_f A_f c_f ρ_f w_f (c = n_y·s; per face side f, uniform over each face; w = (1 + 2 × the
-// face's vertices that see the sun) / 7 from the frame's culling test, so that most samples land where
-// the sun is and partly lit faces keep some). For a gather from (o, n) of N cosine rays, whose density
-// at y in area measure is a b / (π r⁴) with d = y − o, r² = d·d, a = n·d, b = −n_y·d, both techniques'
-// contributions of y take the same bounded form
-//   g(y) = ρ E_d(y) a b / (N a b + π M p_A r⁴)   (≤ ρ E_d / N: no 1/r² spikes near the sampled surface),
-// a cosine hit's (1/N) w_c ρ E_d and a lit sample's (1/M) w_a f / p_A alike. Where a ≤ 0 or b ≤ 0 (seen
-// from o) or p_A = 0 only the cosine gather can produce y: its weight is 1 there. The weights depend on y
-// alone, so the sum is unbiased for the cosine gather's own estimate, even where the vertices' rays start
-// over the vertex's support and the lit samples connect to the vertex origin: the two differ only near
-// the vertex, where the cosine weight is ~1.
+// (front, or the back of a two-sided face), reflect (ρ > 0, not panes) and that the gathers can reach
+// (reached_sides: probe rays of their own), with the area density p_A = c ρ w / Σ_f A_f c_f ρ_f w_f
+// (c = n_y·s; per face side f, uniform over each face; w = (1 + 2 × the face's vertices that see the sun)
+// / 7 from the frame's culling test, so that most samples land where the sun is and partly lit faces keep
+// some). For a gather from (o, n) of N cosine rays, whose density at y in area measure is a b / (π r⁴)
+// with d = y − o, r² = d·d, a = n·d, b = −n_y·d, the balance weights are
+//   w_c(y) = N a b / (N a b + π M p_A r⁴),  w_A(y) = 1 − w_c(y),
+// 1 and 0 where the lit samples cannot produce y (a ≤ 0, b ≤ 0 or p_A = 0). A cosine hit adds
+// (1/N) w_c ρ E_d; for a point (o its origin) a lit sample adds (1/M) w_A f / p_A = ρ E_d a b /
+// (N a b + π M p_A r⁴) ≤ ρ E_d / N: no 1/r² spikes near the sampled surface.
+// A vertex side's cosine rays start over its support (ray_scene_impl.hpp: the gather estimates the
+// φ_v-weighted mean over the vertex's triangles, not the value at o), so its lit samples connect from such
+// support points too (o', drawn as the rays' origins are), with the weights still from o: for every pair
+// (o', y) the two weights sum to 1, and the sum is unbiased for the cosine gather's own estimate. Its
+// contribution ρ E_d a' b' r⁴ / (r'⁴ (N a b + π M p_A r⁴)) is bounded except where y is much nearer o' than
+// o (y on a face next to the vertex), where w_A is small. (Connecting from o instead moved the corner point
+// of TransferAnalytic.LitSamplesAtTheVerticesKeepTheCosineGathersExpectation by −0.3 … −0.6 % over 16 seeds;
+// weights from o' instead of o are not complementary and moved the side-lit room's 15° cases by +0.25 %.)
 // The samples come from a pool of P = 64 M per frame (fewer per sample for M > 16384: P ≤ 2²⁰),
-// stratified in the power CDF (u₀ = (k + ξ₀)/P), whose sun visibility one batch of P shadow rays decides.
-// Each gather takes every 64th from its own offset (a hash of its index): again a stratified sample of
-// p_A, with the point in the face from a Kronecker sequence along the subset (plastic-number constants
-// [Roberts 2018, "The unreasonable effectiveness of quasirandom sequences"], shifted per subset;
+// stratified in the power CDF (u₀ = (k + ξ₀)/P), whose sun visibility batches of shadow rays decide. Each
+// gather takes every 64th from its own offset (a hash of the seed and its index): again a stratified
+// sample of p_A, with the point in the face from a Kronecker sequence along the subset (plastic-number
+// constants [Roberts 2018, "The unreasonable effectiveness of quasirandom sequences"], shifted per subset;
 // square-root warp). So the vertices' errors are spread over 64 subsets instead of being one: a set
 // shared by all would give every vertex the same error, which the sensors' gathers would not average out
 // (measured on the side-lit room: one shared set of 64 moved its mean by several %); the mean over many
@@ -316,7 +324,8 @@ void lit_samples(const RayScene::Impl& impl, const std::vector<std::uint8_t>& re
     const double c = glm::dot(impl.face_normal[t], s);
     const std::size_t f = 2 * t + (c < 0.0 ? 1 : 0);
     const double rho = g.triangle_reflectance[t];
-    const double w = c == 0.0 || rho <= 0.0 || !reaches[f] || (!g.triangle_glazing.empty() && g.triangle_glazing[t] >= 0)
+    const double w = c == 0.0 || rho <= 0.0 || !reaches[f] || (c < 0.0 && !g.is_two_sided(t)) ||
+                             (!g.triangle_glazing.empty() && g.triangle_glazing[t] >= 0)
                          ? 0.0
                          : weight(static_cast<std::uint32_t>(t));
     if (!(w > 0.0)) continue;
@@ -353,11 +362,21 @@ void lit_samples(const RayScene::Impl& impl, const std::vector<std::uint8_t>& re
     S.normal[k] = (f & 1u) ? -impl.face_normal[f / 2] : impl.face_normal[f / 2];
     S.position[k] = (1.0 - su) * g.positions[tri[0]] + su * (1.0 - u2) * g.positions[tri[1]] + su * u2 * g.positions[tri[2]] + eps * S.normal[k];
   }
-  std::vector<RTCRay> rays;
-  std::vector<std::uint32_t> owner;
-  std::vector<double> vis;
-  std::uint64_t traced = 0;
-  batch_disc_visibility(impl, S.position, s, b1, b2, cos_r, K, rays, owner, vis, traced);
+  // Their sun visibility in chunks of at most 2¹⁶ disc rays (in parallel; each chunk one stream call).
+  std::vector<double> vis(P);
+  const std::size_t chunk = std::max<std::size_t>(1, (std::size_t{1} << 16) / static_cast<std::size_t>(K));
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, (P + chunk - 1) / chunk, 1), [&](const tbb::blocked_range<std::size_t>& r) {
+    std::vector<RTCRay> rays;
+    std::vector<std::uint32_t> owner;
+    std::vector<double> part;
+    std::uint64_t traced = 0;
+    for (std::size_t c = r.begin(); c != r.end(); ++c) {
+      const std::size_t b = c * chunk, e = std::min(P, b + chunk);
+      batch_disc_visibility(impl, std::span<const Vec3>(S.position).subspan(b, e - b), s, b1, b2, cos_r, K, rays, owner,
+                            part, traced);
+      std::copy(part.begin(), part.end(), vis.begin() + static_cast<std::ptrdiff_t>(b));
+    }
+  });
   S.reflected.resize(P);
   S.pi_m_density.resize(P);
   for (std::size_t k = 0; k < P; ++k) {
@@ -389,24 +408,31 @@ void weight_cosine_hits(const RayScene::Impl& impl, std::span<const Hit> hits, c
 }
 
 // The lit samples' part of the once-reflected sun at (o, n) for a gather of N cosine rays: Σ_j g(y_j)
-// V(o, y_j) τ_panes over the gather's M samples (every stride-th of the pool from `offset`, LitSamples), by
-// one batch of occlusion rays.
+// V(o', y_j) τ_panes over the gather's M samples (every stride-th of the pool from `offset`, LitSamples), by
+// one batch of occlusion rays. origin_of(j): the origin o' of connection j (o for a point; a point of the
+// vertex's support for a vertex side, as its cosine rays start).
+template <class OriginOf>
 double lit_sample_gather(const RayScene::Impl& impl, const LitSamples& S, std::uint64_t offset, const Vec3& o,
-                         const Vec3& n, double N, double eps, std::vector<RTCRay>& rays, std::vector<double>& value,
-                         std::uint64_t& traced) {
+                         const Vec3& n, double N, double eps, const OriginOf& origin_of, std::vector<RTCRay>& rays,
+                         std::vector<double>& value, std::uint64_t& traced) {
   if (S.count == 0) return 0.0;
   rays.clear();
   value.clear();
-  for (std::size_t k = offset % S.stride; k < S.position.size(); k += S.stride) {
+  std::size_t j = 0;
+  for (std::size_t k = offset % S.stride; k < S.position.size(); k += S.stride, ++j) {
     if (S.reflected[k] == 0.0) continue;
-    const Vec3 d = S.position[k] - o;
+    const Vec3 d = S.position[k] - o;  // the weights' geometry (y alone)
     const double a = glm::dot(n, d), b = -glm::dot(S.normal[k], d);
     if (a <= 0.0 || b <= 0.0) continue;
-    const double r2 = glm::dot(d, d), r = std::sqrt(r2), nab = N * a * b;
-    if (!(r > 2.0 * eps)) continue;
-    value.push_back(S.reflected[k] * a * b / (nab + S.pi_m_density[k] * r2 * r2));
+    const Vec3 o2 = origin_of(j);  // the connection's
+    const Vec3 d2 = S.position[k] - o2;
+    const double a2 = glm::dot(n, d2), b2 = -glm::dot(S.normal[k], d2);
+    const double r2 = glm::dot(d, d), q2 = glm::dot(d2, d2), q = std::sqrt(q2);
+    if (a2 <= 0.0 || b2 <= 0.0 || !(q > 2.0 * eps)) continue;
+    // (1/M) w_A(y) f(o', y) / p_A with w_A from o: ρ E_d a' b' r⁴ / (r'⁴ (N a b + π M p_A r⁴)).
+    value.push_back(S.reflected[k] * a2 * b2 * (r2 * r2) / ((q2 * q2) * (N * a * b + S.pi_m_density[k] * r2 * r2)));
     rays.emplace_back();
-    set_ray(rays.back(), o, d / r, static_cast<float>(r - eps));
+    set_ray(rays.back(), o2, d2 / q, static_cast<float>(q - eps));
   }
   if (rays.empty()) return 0.0;
   RTCIntersectContext ctx;
@@ -414,8 +440,8 @@ double lit_sample_gather(const RayScene::Impl& impl, const LitSamples& S, std::u
   rtcOccluded1M(impl.scene, &ctx, rays.data(), static_cast<unsigned>(rays.size()), sizeof(RTCRay));
   traced += rays.size();
   double sum = 0.0;
-  for (std::size_t j = 0; j < rays.size(); ++j)
-    if (rays[j].tfar >= 0.0f) sum += impl.glass ? value[j] * impl.pane_transmittance(rays[j]) : value[j];
+  for (std::size_t i = 0; i < rays.size(); ++i)
+    if (rays[i].tfar >= 0.0f) sum += impl.glass ? value[i] * impl.pane_transmittance(rays[i]) : value[i];
   return sum;
 }
 
@@ -462,10 +488,12 @@ namespace {
 // a seed stream of their own) and two rings around them (the face sides that share a vertex side with a
 // marked one, twice: the vertex sides as in the interpolations, hit_side). The set excludes what no
 // gather sees (the sunlit outside of a room's walls and roof, which would take most samples otherwise)
-// and is independent of the gathers' own rays: the MIS sum stays unbiased whatever it misses (there the
-// cosine gather alone counts). A set taken from the gathers' own hits would not be: with few rays its
-// faces are those the rays happened to hit, and their weights would then take light off those hits that
-// the lit samples, confined to the same faces, do not give back (−88 % at 64 rays in the closed-form test).
+// and does not depend on the gathers' own ray directions: the MIS sum stays unbiased whatever it misses
+// (there the cosine gather alone counts). A set taken from the gathers' own hits would not be: with few
+// rays its faces are those the rays happened to hit, and their weights would then take light off those
+// hits that the lit samples, confined to the same faces, do not give back (−88 % at 64 rays in the
+// closed-form test). One weak coupling is left (not measured): which vertex sides exist, and so probe,
+// follows the gathers' hits (the level-by-level marking); with bounces = 1 there are no sides to probe.
 constexpr int kProbeRaysPerPoint = 32, kProbeRaysPerSide = 4;
 constexpr std::uint64_t kStreamProbe = kStreamSunGather + 48;
 
@@ -680,6 +708,7 @@ SunBounceGather::SunBounceGather(const RayScene& scene, std::span<const SamplePo
     m_shared = GatherHits();  // no vertex sides
     return;
   }
+  m_support = std::make_shared<const VertexSupport>(std::move(support));
   compact_shared();
   // The slots of the vertex sides each face meets (hit_side per vertex, once per face), for the
   // interpolations at hits.
@@ -943,9 +972,16 @@ void SunBounceGather::evaluate(const Vec3& s, double E_vn_lx, double radius_rad,
             }
           }
           e_prev[v] = sum * m_inv_vertex_rays[v];
-          if (settings.exact_vertex_hits)
-            e_prev[v] += lit_sample_gather(impl, lit, splitmix64(v), m_vertex_origin[v], m_vertex_normal[v], 1.0 / m_inv_vertex_rays[v],
-                                           eps, area_rays, area_value, traced);
+          if (settings.exact_vertex_hits) {
+            const std::uint64_t h = point_seed(m_seed, kStreamLitSides, m_side_of_slot[v]);
+            const std::size_t x = m_side_of_slot[v] % g.positions.size();
+            e_prev[v] += lit_sample_gather(
+                impl, lit, h, m_vertex_origin[v], m_vertex_normal[v], 1.0 / m_inv_vertex_rays[v], eps,
+                [&](std::size_t j) {
+                  return support_origin(g, impl.face_normal, *m_support, x, m_vertex_normal[v], eps, splitmix64(h ^ (j + 1)));
+                },
+                area_rays, area_value, traced);
+          }
           e_ind[v] = e_prev[v];
         }
       });
@@ -1009,8 +1045,9 @@ void SunBounceGather::evaluate(const Vec3& s, double E_vn_lx, double radius_rad,
             sum += g.diffuse_transmittance(tri) * panes * e_other;
           }
         }
-        out[p] = sum * inv_n +
-                 lit_sample_gather(impl, lit, splitmix64(p ^ 0x9e37ull), m_point_origin[p], m_point_normal[p], m_rays, eps, area_rays, area_value, traced);
+        out[p] = sum * inv_n + lit_sample_gather(impl, lit, point_seed(m_seed, kStreamLitPoints, p), m_point_origin[p],
+                                                 m_point_normal[p], m_rays, eps,
+                                                 [&](std::size_t) { return m_point_origin[p]; }, area_rays, area_value, traced);
       }
     });
   });

@@ -374,6 +374,8 @@ SceneGeometry sensor_transfer_geometry(const SceneGeometry& geometry, std::span<
 
 // ---- The sun (not in the SH, DESIGN.md §4) ----------------------------------------------------------
 
+struct VertexSupport;  // internal (transfer/src/ray_scene_impl.hpp)
+
 struct SunSettings {
   int disc_samples = 1;  ///< rays per point over the sun's disc (1 = centre only), [1, 4096]
   int threads = 0;
@@ -385,12 +387,14 @@ struct SunSettings {
   /// vertex). Exact unless a sun spot is so small that it touches no vertex and no triangle within two
   /// rings of one (on the 0.5 m bounce mesh: spots under ~0.5 m), whose reflected light is then missed.
   bool cull_unlit_triangles = true;
-  /// SunBounceGather: points drawn each frame over the sunlit surfaces (by reflected power ρ E_vn cos,
-  /// stratified) that every point, and with exact_vertex_hits every vertex side, also connects to by an
-  /// occlusion ray; their once-reflected sun is combined with the cosine gather's by multiple importance
-  /// sampling (balance heuristic, Veach & Guibas 1995). Lowers the noise where a sun patch covers a small
-  /// solid angle (measured in references/transfer_accuracy.md); costs points × samples + vertex sides ×
-  /// samples rays per frame. 0 = the cosine gather alone. [0, 65536]
+  /// SunBounceGather: lit samples per gather. Each frame draws a pool of 64 × this many points over the
+  /// sunlit face sides the gathers can reach (by reflected power ρ E_vn cos, stratified, most where the
+  /// culling test finds the sun) with one shadow ray each (× disc_samples); every point's gather, and with
+  /// exact_vertex_hits every vertex side's, takes its own subset of this many and connects to each by an
+  /// occlusion ray. Their once-reflected sun is combined with the cosine gather's by multiple importance
+  /// sampling (balance heuristic, Veach & Guibas 1995; sun.cpp). Lowers the noise where a sun patch covers
+  /// a small solid angle (side-lit room, 15° sun: references/accuracy/accuracy.md §5); costs (points +
+  /// vertex sides) × this many rays per frame. 0 = the cosine gather alone. [0, 65536]
   int lit_area_samples = 64;
 };
 
@@ -432,15 +436,18 @@ void sun_visibility_by_group(const RayScene& scene, std::span<const SamplePoint>
 /// frame over the sunlit surfaces the gathers reach, each connected by an occlusion ray, combined with the
 /// cosine hits by multiple importance sampling (balance heuristic): where a sun patch covers a small solid
 /// angle — a low sun through a window seen from the back of the room — the cosine rays meet it a few
-/// times, the lit samples always (side-lit room, 15° sun, over 8 seeds: 1.2 % → 0.66 % mean error; sun.cpp
-/// gives the estimator). Cost per frame: stored point hits + stored vertex hits shadow rays
-/// (exact_vertex_hits) or + vertices, (points + vertex sides) × lit_area_samples occlusion rays and 64 ×
-/// lit_area_samples shadow rays, and (k − 2) × sparse-row entries multiply-adds (the vertex sides' hits
-/// merged per side they interpolate from, built once: at most 3 per hit, 6 on translucent surfaces; equal
-/// to the per-hit sums to rounding).
+/// times, the lit samples always (side-lit room, 15° sun, over seeds 1–8: 1.16–1.18 % → 0.63–0.65 % mean
+/// error; sun.cpp gives the estimator). Cost per frame: stored point hits + stored vertex hits shadow rays
+/// (exact_vertex_hits) or + vertices; (points + vertex sides with exact_vertex_hits) × lit_area_samples
+/// occlusion rays and min(64, 2²⁰ / lit_area_samples) × lit_area_samples × disc_samples shadow rays (the
+/// pool); and (k − 2) × sparse-row entries multiply-adds (the vertex sides' hits merged per side they
+/// interpolate from, built once: at most 3 per hit, 6 on translucent surfaces; equal to the per-hit sums to
+/// rounding). In render, view and animate the points are the rendered mesh's vertices: each new sun
+/// position costs vertices × lit_area_samples occlusion rays more than the rays alone.
 /// Memory: 12 bytes per stored hit (triangle and barycentrics; 16 in a glazed scene, with τ of the panes on
 /// the way), 12 per sparse-row entry, ~60 per vertex side and 26 per triangle (its faces' slots, and which
-/// faces the gathers reach: found once by 32 probe rays per point and 4 per vertex side); the
+/// faces the gathers reach: found once by 32 probe rays per point and 4 per vertex side, also when no lit
+/// samples are asked for), the vertices' supports; the
 /// points' own hits only up to 256 MB (kPointHitMemoryLimitBytes; beyond, each frame traces them again, the
 /// transfer's hits of a point being kept either way: the same numbers). Rows of the traced gathers that no
 /// computed side uses are dropped once they are over a tenth of its hits. bounces = 0 gives 0.
@@ -516,7 +523,9 @@ class SunBounceGather {
   };
   SparseRows vertex_rows() const;
   SparseRows m_vertex_rows;  // per slot: Σ ρ τ_panes (and τ_d τ_panes of the other side) over its stored hits
-  std::vector<std::uint8_t> m_reached_sides;  // per face side 2 t + back: a stored hit (or a retraced one) lands there
+  // Per face side 2 t + back: the lit samples may lie there (probe rays' hits and two rings around them).
+  std::vector<std::uint8_t> m_reached_sides;
+  std::shared_ptr<const VertexSupport> m_support;  // the vertices' supports (their gathers' ray origins)
   std::vector<Vec3> m_cull_normal;  // per scene vertex, area-weighted (culling test)
   std::vector<Vec3> m_cull_origin;  // per scene vertex, a step into its triangles (culling test)
   double m_cull_eps = 0.0;
