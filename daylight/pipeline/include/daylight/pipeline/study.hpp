@@ -52,7 +52,7 @@ struct StudySettings {
   double side_importance = 1e-5;
   int sun_disc_samples = 1;   ///< visibility rays over the sun's disc (penumbra), [1, 256]
   /// gather rays per sensor for the sun's interreflected part, [16, 65536]; low suns need many (side-lit room,
-  /// sun 15°, references/accuracy/accuracy.md §5: 256 rays 1.2–1.5 % mean error, 4096 rays 0.6–0.7 %; without
+  /// sun 15°, references/accuracy/accuracy.md §5: 256 rays 1.3–1.6 % mean error, 4096 rays 0.7 %; without
   /// the lit samples 4.8–6.4 % and 0.75–0.98 %)
   int sun_bounce_rays = 4096;
   /// points on the sunlit surfaces per gather (each sensor's and each bounce-mesh vertex side's) whose reflected

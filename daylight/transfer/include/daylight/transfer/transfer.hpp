@@ -436,7 +436,7 @@ void sun_visibility_by_group(const RayScene& scene, std::span<const SamplePoint>
 /// frame over the sunlit surfaces the gathers reach, each connected by an occlusion ray, combined with the
 /// cosine hits by multiple importance sampling (balance heuristic): where a sun patch covers a small solid
 /// angle — a low sun through a window seen from the back of the room — the cosine rays meet it a few
-/// times, the lit samples always (side-lit room, 15° sun, over seeds 1–8: 1.16–1.18 % → 0.63–0.65 % mean
+/// times, the lit samples always (side-lit room, 15° sun, over seeds 1–8: 1.16–1.18 % → 0.64–0.65 % mean
 /// error; sun.cpp gives the estimator). Cost per frame: stored point hits + stored vertex hits shadow rays
 /// (exact_vertex_hits) or + vertices; (points + vertex sides with exact_vertex_hits) × lit_area_samples
 /// occlusion rays and min(64, 2²⁰ / lit_area_samples) × lit_area_samples × disc_samples shadow rays (the
