@@ -262,6 +262,22 @@ double parallel_rectangle_factor(double h, double x1, double x2, double y1, doub
   return G(x2, y2) - G(x1, y2) - G(x2, y1) + G(x1, y1);
 }
 
+// CIE 171's roof-light room: 4 × 4 × 3 m, the 1 × 1 m opening centred in the ceiling (zero-thickness
+// surfaces facing into the room), the floor of reflectance rho_floor, walls and ceiling rho_rest.
+dl::SceneGeometry roof_light_room(double rho_floor, double rho_rest) {
+  dl::SceneGeometry g;
+  add_open_box_inward(g, 4, 4, 3, rho_rest);
+  for (std::size_t t = 0; t < 2; ++t) g.triangle_reflectance[t] = rho_floor;  // the floor: the first quad
+  auto ceiling = [&](double x0, double x1, double y0, double y1) {  // facing down
+    add_quad(g, {x0, y0, 3}, {x0, y1, 3}, {x1, y1, 3}, {x1, y0, 3}, rho_rest);
+  };
+  ceiling(0, 4, 0, 1.5);
+  ceiling(0, 4, 2.5, 4);
+  ceiling(0, 1.5, 1.5, 2.5);
+  ceiling(2.5, 4, 1.5, 2.5);
+  return g;
+}
+
 TEST(TransferAnalytic, LitSamplesGatherASmallSunPatchInClosedForm) {
   // CIE 171's roof-light room (4 × 4 × 3 m, 1 × 1 m opening centred in the ceiling) under a zenith sun:
   // the sun lights exactly the floor square under the opening (E_d = E_vn; the walls are parallel to the
@@ -271,17 +287,7 @@ TEST(TransferAnalytic, LitSamplesGatherASmallSunPatchInClosedForm) {
   // 1024 lit samples combined with them by MIS (SunSettings::lit_area_samples) it is a few % (the area
   // technique's own noise: f/p_A follows cos cos / r² over the patch, a pool shared by all points cannot), the
   // mean of 16 seeds within 3 %, and many of both within 0.5 %.
-  dl::SceneGeometry g;
-  add_open_box_inward(g, 4, 4, 3, 0.0);
-  for (std::size_t t = 0; t < 2; ++t) g.triangle_reflectance[t] = 0.5;  // the floor (the walls black)
-  auto ceiling = [&](double x0, double x1, double y0, double y1) {  // facing down, into the room
-    add_quad(g, {x0, y0, 3}, {x0, y1, 3}, {x1, y1, 3}, {x1, y0, 3}, 0.0);
-  };
-  ceiling(0, 4, 0, 1.5);
-  ceiling(0, 4, 2.5, 4);
-  ceiling(0, 1.5, 1.5, 2.5);
-  ceiling(2.5, 4, 1.5, 2.5);
-  const dl::RayScene scene(dl::refine_geometry(g, 0.25));
+  const dl::RayScene scene(dl::refine_geometry(roof_light_room(0.5, 0.0), 0.25));  // the walls and ceiling black
   const std::vector<dl::SamplePoint> pts{{{2.0, 2.0, 2.0}, {0, 0, -1}}, {{0.5, 0.5, 2.9}, {0, 0, -1}},
                                          {{3.5, 2.2, 1.2}, {0, 0, -1}}, {{1.0, 3.6, 2.5}, {0, 0, -1}},
                                          {{2.4, 0.3, 0.6}, {0, 0, -1}}};
@@ -339,16 +345,7 @@ TEST(TransferAnalytic, LitSamplesAtTheVerticesKeepTheCosineGathersExpectation) {
   // 16 seeds, against 32768 rays alone (the same model without the lit samples), within 3 % (measured: −1.6 …
   // +0.6 %, the mean's own noise ~0.5 %, the reference's ~0.5 %; a lost or doubled part is tens of %), and a
   // single seed's error well below 64 rays' (RMS 1.9 % against 8.5 %).
-  dl::SceneGeometry g;
-  add_open_box_inward(g, 4, 4, 3, 0.5);
-  auto ceiling = [&](double x0, double x1, double y0, double y1) {
-    add_quad(g, {x0, y0, 3}, {x0, y1, 3}, {x1, y1, 3}, {x1, y0, 3}, 0.5);
-  };
-  ceiling(0, 4, 0, 1.5);
-  ceiling(0, 4, 2.5, 4);
-  ceiling(0, 1.5, 1.5, 2.5);
-  ceiling(2.5, 4, 1.5, 2.5);
-  const dl::RayScene scene(dl::refine_geometry(g, 0.5));
+  const dl::RayScene scene(dl::refine_geometry(roof_light_room(0.5, 0.5), 0.5));
   const std::vector<dl::SamplePoint> pts{{{0.3, 0.3, 0.001}, {0, 0, 1}}, {{3.6, 0.5, 0.001}, {0, 0, 1}},
                                          {{0.5, 3.5, 0.001}, {0, 0, 1}}, {{3.7, 3.7, 0.001}, {0, 0, 1}},
                                          {{2.0, 0.4, 0.001}, {0, 0, 1}}};
