@@ -8,7 +8,9 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <map>
 #include <numeric>
 
 #include "../support/transfer_test_scenes.hpp"
@@ -376,6 +378,63 @@ TEST(TransferAnalytic, LitSamplesAtTheVerticesKeepTheCosineGathersExpectation) {
   }
   // The point of the lit samples: a single seed's error (RMS over seeds and points) well below the rays'.
   EXPECT_LT(std::sqrt(rms_mis), 0.6 * std::sqrt(rms_rays));
+}
+
+// g with coincident vertices merged and their normals averaged (unnormalized sum, then unit): the edges
+// between the floor and the walls become creases whose shared vertices have normals between the faces.
+dl::SceneGeometry welded(dl::SceneGeometry g) {
+  std::map<std::array<double, 3>, std::uint32_t> index;
+  std::vector<Vec3> positions, normals;
+  std::vector<std::uint32_t> remap(g.positions.size());
+  for (std::size_t i = 0; i < g.positions.size(); ++i) {
+    const Vec3& x = g.positions[i];
+    const auto [it, inserted] = index.emplace(std::array<double, 3>{x.x, x.y, x.z}, static_cast<std::uint32_t>(positions.size()));
+    if (inserted) {
+      positions.push_back(x);
+      normals.push_back(Vec3(0.0));
+    }
+    remap[i] = it->second;
+    normals[it->second] += g.normals[i];
+  }
+  for (Vec3& n : normals) n = glm::normalize(n);
+  for (auto& t : g.triangles)
+    for (auto& v : t) v = remap[v];
+  g.positions = std::move(positions);
+  g.normals = std::move(normals);
+  return g;
+}
+
+TEST(TransferAnalytic, LitSamplesAtCreaseVerticesKeepTheCosineGathersExpectation) {
+  // As above with the room's floor, walls and ceiling welded into one mesh (crease vertices with averaged
+  // normals, whose cosine rays also meet their own faces) and a sun 60° high in the south: the patch under
+  // the opening runs onto the foot of the north wall, lighting crease vertices' faces. The lit samples leave
+  // the planes through a vertex to its cosine rays (sun.cpp, b ≤ ε). 48 seeds of 64 vertex rays + 64 lit
+  // samples (4096 point rays) against 16384 vertex rays alone (65536 point rays: the points see the wall
+  // patch themselves), within 3 % (measured −1.0 … +0.4 %; the rays alone over the same seeds −1.2 … +1.3 %).
+  const dl::RayScene scene(dl::refine_geometry(welded(roof_light_room(0.5, 0.5)), 0.5));
+  const std::vector<dl::SamplePoint> pts{{{0.3, 0.3, 0.001}, {0, 0, 1}}, {{3.6, 0.5, 0.001}, {0, 0, 1}},
+                                         {{0.5, 3.5, 0.001}, {0, 0, 1}}, {{2.0, 0.4, 0.001}, {0, 0, 1}},
+                                         {{3.8, 2.0, 1.5}, {-1, 0, 0}}};
+  const Vec3 sun = dl::direction_from_horizontal(dl::deg_to_rad(60.0), dl::deg_to_rad(180.0));
+  auto run = [&](int point_rays, int vertex_rays, int lit_samples, std::uint64_t seed) {
+    const dl::SunBounceGather gather(scene, pts, point_rays, seed, 0, /*bounces=*/2, vertex_rays);
+    dl::SunSettings ss;
+    ss.lit_area_samples = lit_samples;
+    std::vector<double> ir(pts.size());
+    gather.evaluate(sun, 100000.0, 0.00465, ss, ir);
+    return ir;
+  };
+  const auto reference = run(65536, 16384, 0, 99);
+  std::vector<double> mean(pts.size(), 0.0);
+  constexpr int kSeeds = 48;
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    const auto mis = run(4096, 64, 64, static_cast<std::uint64_t>(seed));
+    for (std::size_t p = 0; p < pts.size(); ++p) mean[p] += mis[p] / kSeeds;
+  }
+  for (std::size_t p = 0; p < pts.size(); ++p) {
+    EXPECT_GT(reference[p], 10.0) << p;
+    EXPECT_NEAR(mean[p], reference[p], 0.03 * reference[p]) << p;
+  }
 }
 
 TEST(TransferAnalytic, SunInterreflectionRetracedBeyondTheMemoryLimitIsIdentical) {

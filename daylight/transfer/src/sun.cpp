@@ -276,7 +276,11 @@ void direct_at_hits(const RayScene::Impl& impl, std::span<const Hit> hits, const
 // some). For a gather from (o, n) of N cosine rays, whose density at y in area measure is a b / (π r⁴)
 // with d = y − o, r² = d·d, a = n·d, b = −n_y·d, the balance weights are
 //   w_c(y) = N a b / (N a b + π M p_A r⁴),  w_A(y) = 1 − w_c(y),
-// 1 and 0 where the lit samples cannot produce y (a ≤ 0, b ≤ 0 or p_A = 0). A cosine hit adds
+// 1 and 0 where the lit samples cannot produce y (a ≤ 0, b ≤ ε or p_A = 0). b ≤ ε takes in every plane
+// through a vertex's own position (its support's faces): the vertex origin o lies within ε of them, and a
+// crease vertex's cosine rays, spread about its averaged normal, also meet its own faces, which a lit
+// sample connected from a support point on such a face cannot (b' = 0): only the cosine gather counts
+// there, and near the vertex on those planes no 1/r'² connections arise. A cosine hit adds
 // (1/N) w_c ρ E_d; for a point (o its origin) a lit sample adds (1/M) w_A f / p_A = ρ E_d a b /
 // (N a b + π M p_A r⁴) ≤ ρ E_d / N: no 1/r² spikes near the sampled surface.
 // A vertex side's cosine rays start over its support (ray_scene_impl.hpp: the gather estimates the
@@ -284,7 +288,7 @@ void direct_at_hits(const RayScene::Impl& impl, std::span<const Hit> hits, const
 // support points too (o', drawn as the rays' origins are), with the weights still from o: for every pair
 // (o', y) the two weights sum to 1, and the sum is unbiased for the cosine gather's own estimate. Its
 // contribution ρ E_d a' b' r⁴ / (r'⁴ (N a b + π M p_A r⁴)) is bounded except where y is much nearer o' than
-// o (y on a face next to the vertex), where w_A is small. (Connecting from o instead moved the corner point
+// o off the vertex's own planes, which needs y within about a support's size of the vertex. (Connecting from o instead moved the corner point
 // of TransferAnalytic.LitSamplesAtTheVerticesKeepTheCosineGathersExpectation by −0.3 … −0.6 % over 16 seeds;
 // weights from o' instead of o are not complementary and moved the side-lit room's 15° cases by +0.25 %.)
 // The samples come from a pool of P = 64 M per frame (fewer per sample for M > 16384: P ≤ 2²⁰),
@@ -390,7 +394,7 @@ void lit_samples(const RayScene::Impl& impl, const std::vector<std::uint8_t>& re
 // N a b / (N a b + π M p_A r⁴) where the lit samples could have produced the hit (LitSamples).
 template <class Hit>
 void weight_cosine_hits(const RayScene::Impl& impl, std::span<const Hit> hits, const LitSamples& S, const Vec3& o,
-                        const Vec3& n, double N, LitHits& L) {
+                        const Vec3& n, double N, double eps, LitHits& L) {
   if (S.count == 0) return;
   for (std::size_t j = 0; j < L.index.size(); ++j) {
     const std::size_t k = L.index[j];
@@ -401,7 +405,7 @@ void weight_cosine_hits(const RayScene::Impl& impl, std::span<const Hit> hits, c
     const Vec3 fn = (t & kBackFace) ? -impl.face_normal[t & ~kBackFace] : impl.face_normal[t & ~kBackFace];
     const Vec3 d = L.origins[j] - o;
     const double a = glm::dot(n, d), b = -glm::dot(fn, d);
-    if (a <= 0.0 || b <= 0.0) continue;
+    if (a <= 0.0 || b <= eps) continue;  // b ≤ ε: y on a plane through the gather's own vertex (LitSamples)
     const double r2 = glm::dot(d, d), nab = N * a * b;
     L.direct[k] *= nab / (nab + pi_m_pa * r2 * r2);
   }
@@ -423,7 +427,7 @@ double lit_sample_gather(const RayScene::Impl& impl, const LitSamples& S, std::u
     if (S.reflected[k] == 0.0) continue;
     const Vec3 d = S.position[k] - o;  // the weights' geometry (y alone)
     const double a = glm::dot(n, d), b = -glm::dot(S.normal[k], d);
-    if (a <= 0.0 || b <= 0.0) continue;
+    if (a <= 0.0 || b <= eps) continue;  // as weight_cosine_hits
     const Vec3 o2 = origin_of(j);  // the connection's
     const Vec3 d2 = S.position[k] - o2;
     const double a2 = glm::dot(n, d2), b2 = -glm::dot(S.normal[k], d2);
@@ -963,7 +967,8 @@ void SunBounceGather::evaluate(const Vec3& s, double E_vn_lx, double radius_rad,
             sum = m_vertex_rows.dot(v, e_direct);
           } else {
             direct_at_hits(impl, hits, s, E_vn_lx, eps, b1, b2, cos_r, settings.disc_samples, may_be_lit, lit_hits, traced);
-            weight_cosine_hits(impl, hits, lit, m_vertex_origin[v], m_vertex_normal[v], 1.0 / m_inv_vertex_rays[v], lit_hits);
+            weight_cosine_hits(impl, hits, lit, m_vertex_origin[v], m_vertex_normal[v], 1.0 / m_inv_vertex_rays[v], eps,
+                               lit_hits);
             for (std::size_t k = 0; k < hits.size(); ++k) sum += vertex_weight(hits[k], tau, k) * lit_hits.direct[k];
             if (translucent) {
               direct_at_hits(impl, std::span<const SurfaceHit>(other), s, E_vn_lx, eps, b1, b2, cos_r, settings.disc_samples,
@@ -1025,7 +1030,7 @@ void SunBounceGather::evaluate(const Vec3& s, double E_vn_lx, double radius_rad,
           if (impl.glass) tau = retraced_tau.data();
         }
         direct_at_hits(impl, hits, s, E_vn_lx, eps, b1, b2, cos_r, settings.disc_samples, may_be_lit, lit_hits, traced);
-        weight_cosine_hits(impl, hits, lit, m_point_origin[p], m_point_normal[p], m_rays, lit_hits);
+        weight_cosine_hits(impl, hits, lit, m_point_origin[p], m_point_normal[p], m_rays, eps, lit_hits);
         if (translucent) {
           flipped(hits, other);
           direct_at_hits(impl, std::span<const SurfaceHit>(other), s, E_vn_lx, eps, b1, b2, cos_r, settings.disc_samples,
