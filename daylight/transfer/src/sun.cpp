@@ -16,8 +16,10 @@ namespace dl {
 namespace {
 
 constexpr std::uint64_t kStreamSunGather = 3;
-// The lit samples' subsets of points and vertex sides (their pool offsets, the sides' support origins).
-constexpr std::uint64_t kStreamLitPoints = kStreamSunGather + 33, kStreamLitSides = kStreamSunGather + 34;
+// The lit samples: the frame's pool, and the subsets of points and vertex sides (their pool offsets, the
+// sides' support origins).
+constexpr std::uint64_t kStreamLitPool = kStreamSunGather + 32, kStreamLitPoints = kStreamSunGather + 33,
+                        kStreamLitSides = kStreamSunGather + 34;
 // Stored hits: the top bit of the triangle index marks a hit on the back face (two-sided surfaces).
 constexpr std::uint32_t kBackFace = StoredHit::kBackFace;
 
@@ -288,9 +290,10 @@ void direct_at_hits(const RayScene::Impl& impl, std::span<const Hit> hits, const
 // support points too (o', drawn as the rays' origins are), with the weights still from o: for every pair
 // (o', y) the two weights sum to 1, and the sum is unbiased for the cosine gather's own estimate. Its
 // contribution ρ E_d a' b' r⁴ / (r'⁴ (N a b + π M p_A r⁴)) is bounded except where y is much nearer o' than
-// o off the vertex's own planes, which needs y within about a support's size of the vertex. (Connecting from o instead moved the corner point
-// of TransferAnalytic.LitSamplesAtTheVerticesKeepTheCosineGathersExpectation by −0.3 … −0.6 % over 16 seeds;
-// weights from o' instead of o are not complementary and moved the side-lit room's 15° cases by +0.25 %.)
+// o off the vertex's own planes, which needs y within about a support's size of the vertex. (Connecting
+// from o instead moved the corner point of TransferAnalytic.LitSamplesAtTheVerticesKeepTheCosineGathers-
+// Expectation by −0.3 … −0.6 % over 16 seeds; weights from o' instead of o are not complementary and
+// moved the side-lit room's 15° cases by +0.25 %.)
 // The samples come from a pool of P = 64 M per frame (fewer per sample for M > 16384: P ≤ 2²⁰),
 // stratified in the power CDF (u₀ = (k + ξ₀)/P), whose sun visibility batches of shadow rays decide. Each
 // gather takes every 64th from its own offset (a hash of the seed and its index): again a stratified
@@ -328,8 +331,7 @@ void lit_samples(const RayScene::Impl& impl, const std::vector<std::uint8_t>& re
     const double c = glm::dot(impl.face_normal[t], s);
     const std::size_t f = 2 * t + (c < 0.0 ? 1 : 0);
     const double rho = g.triangle_reflectance[t];
-    const double w = c == 0.0 || rho <= 0.0 || !reaches[f] || (c < 0.0 && !g.is_two_sided(t)) ||
-                             (!g.triangle_glazing.empty() && g.triangle_glazing[t] >= 0)
+    const double w = c == 0.0 || rho <= 0.0 || !reaches[f] || (c < 0.0 && !g.is_two_sided(t)) || g.is_glazing(t)
                          ? 0.0
                          : weight(static_cast<std::uint32_t>(t));
     if (!(w > 0.0)) continue;
@@ -934,7 +936,7 @@ void SunBounceGather::evaluate(const Vec3& s, double E_vn_lx, double radius_rad,
   LitSamples lit;
   arena.execute([&] {
     lit_samples(impl, m_reached_sides, s, E_vn_lx, eps, b1, b2, cos_r, settings.disc_samples,
-                settings.lit_area_samples, point_seed(m_seed, kStreamSunGather + 32, 0), lit_weight, lit);
+                settings.lit_area_samples, point_seed(m_seed, kStreamLitPool, 0), lit_weight, lit);
   });
   arena.execute([&] {
     if (m_bounces >= 2) {
